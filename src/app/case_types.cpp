@@ -1,0 +1,67 @@
+#include "app/case_types.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+namespace granula {
+
+const std::vector<CaseType>& caseTypes() {
+    static const std::vector<CaseType> types = {
+        {"dem", "particles only: the DEM engine with walls and body forces", declareDemCase,
+         runDemCase, infoDemCase},
+    };
+    return types;
+}
+
+void declareCommonKeys(Schema& s) {
+    std::vector<std::string> names;
+    for (const auto& t : caseTypes()) names.push_back(t.name);
+    s.text("simulation.type", "what the case simulates").oneOf(names);
+    s.real("simulation.end_time", "s", "simulated time to reach").positive();
+    s.real("output.interval", "s", "time between VTK snapshots").positive();
+    s.real("output.history_interval", "s", "time between rows of history.csv").positive();
+    s.boolean("output.vtk", "write VTK snapshots").defaultsTo(true);
+}
+
+std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
+                                              const std::vector<std::string>& overrides,
+                                              Schema& schema) {
+    // First pass: only the type, so the right schema checks every other key.
+    Schema typeOnly;
+    declareCommonKeys(typeOnly);
+    std::string type;
+    {
+        toml::table t;
+        try {
+            t = toml::parse_file(file.string());
+        } catch (const toml::parse_error& e) {
+            throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
+                                            e.source().begin.line, e.description()));
+        } catch (const std::exception&) {
+            throw CaseError("", fmt::format("cannot read case file '{}'", file.string()));
+        }
+        if (auto v = t["simulation"]["type"].value<std::string>()) type = *v;
+        for (const auto& o : overrides)
+            if (o.rfind("simulation.type=", 0) == 0) type = o.substr(16);
+    }
+    if (type.empty())
+        throw CaseError("simulation.type",
+                        fmt::format("{}: missing required key 'simulation.type' (what the case "
+                                    "simulates)",
+                                    file.string()));
+    const CaseType* ct = nullptr;
+    for (const auto& t : caseTypes())
+        if (t.name == type) ct = &t;
+    if (!ct) {
+        std::string names;
+        for (const auto& t : caseTypes()) names += (names.empty() ? "\"" : ", \"") + t.name + "\"";
+        throw CaseError("simulation.type",
+                        fmt::format("{}: simulation.type = \"{}\" is not valid: allowed one of {}",
+                                    file.string(), type, names));
+    }
+    declareCommonKeys(schema);
+    ct->declare(schema);
+    return {ct, loadCase(file, schema, overrides)};
+}
+
+} // namespace granula

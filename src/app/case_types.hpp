@@ -1,0 +1,38 @@
+#pragma once
+// The kinds of simulation a case file can describe, each with its own key schema. The kind is
+// chosen by `simulation.type`; an unknown kind lists the valid ones.
+#include "core/case_file.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace granula {
+
+struct RunOptions {
+    std::filesystem::path outputDir;
+    int threads = 0; // 0: OpenMP's default
+    std::vector<std::string> overrides;
+};
+
+struct CaseType {
+    std::string name;
+    std::string doc;
+    void (*declare)(Schema&);
+    int (*run)(const Case&, const RunOptions&);
+    void (*info)(const Case&);
+};
+
+const std::vector<CaseType>& caseTypes();
+// Read a case file: find its type, then check it against that type's schema.
+std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
+                                              const std::vector<std::string>& overrides,
+                                              Schema& schemaStorage);
+void declareCommonKeys(Schema& s);
+
+// Case types (one file each).
+void declareDemCase(Schema& s);
+int runDemCase(const Case& c, const RunOptions& o);
+void infoDemCase(const Case& c);
+
+} // namespace granula

@@ -1,0 +1,108 @@
+// granula: the command line. Each subcommand is a thin layer over the library.
+#include "app/case_types.hpp"
+#include "core/error.hpp"
+#include "validation/validation.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace granula;
+
+static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
+    return std::filesystem::path("runs") / caseFile.stem();
+}
+
+int main(int argc, char** argv) {
+    CLI::App app{"granula: drying of suspension drops into granules (DEM + VoF + capillary "
+                 "coupling)"};
+    app.set_version_flag("--version", std::string("granula ") + GRANULA_VERSION);
+    app.require_subcommand(1);
+
+    std::string caseFile, outDir, validationName;
+    int threads = 0;
+    std::vector<std::string> overrides;
+
+    auto* run = app.add_subcommand("run", "run a case");
+    run->add_option("CASE", caseFile, "case file (TOML)")->required()->check(CLI::ExistingFile);
+    run->add_option("-o,--output", outDir, "output directory (default: runs/CASE_NAME)");
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    run->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
+
+    auto* info = app.add_subcommand("info", "print the resolved case and derived quantities");
+    info->add_option("CASE", caseFile, "case file (TOML)")->required()->check(CLI::ExistingFile);
+    info->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
+
+    auto* validate = app.add_subcommand("validate", "run a built-in validation");
+    std::string names;
+    for (const auto& v : validations()) names += (names.empty() ? "" : ", ") + v.name;
+    validate->add_option("NAME", validationName, "one of: " + names + ", or all")->required();
+    validate->add_option("-o,--output", outDir, "output directory (default: runs/validate_NAME)");
+    validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+
+    CLI11_PARSE(app, argc, argv);
+    if (threads > 0) omp_set_num_threads(threads);
+
+    try {
+        if (*run || *info) {
+            Schema schema;
+            auto [type, c] = readCaseFile(caseFile, overrides, schema);
+            if (*info) {
+                fmt::print("# {} (type \"{}\": {})\n{}", caseFile, type->name, type->doc,
+                           c.toToml());
+                type->info(c);
+                return 0;
+            }
+            RunOptions o;
+            o.outputDir = outDir.empty() ? defaultOutput(caseFile) : std::filesystem::path(outDir);
+            o.threads = threads;
+            o.overrides = overrides;
+            std::filesystem::create_directories(o.outputDir);
+            {
+                std::ofstream resolved(o.outputDir / "case.toml");
+                resolved << "# resolved from " << caseFile << "\n" << c.toToml();
+            }
+            fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
+                       o.outputDir.string(), omp_get_max_threads());
+            return type->run(c, o);
+        }
+        if (*validate) {
+            std::vector<const Validation*> todo;
+            for (const auto& v : validations())
+                if (validationName == "all" || v.name == validationName) todo.push_back(&v);
+            if (todo.empty()) {
+                fmt::print(stderr, "error: unknown validation '{}'; valid: {}, all\n",
+                           validationName, names);
+                return 2;
+            }
+            bool ok = true;
+            for (const auto* v : todo) {
+                ValidationOptions o;
+                o.outputDir = outDir.empty()
+                                  ? std::filesystem::path("runs") / ("validate_" + v->name)
+                                  : std::filesystem::path(outDir) / v->name;
+                std::filesystem::create_directories(o.outputDir);
+                ok = reportChecks(fmt::format("validate {}: {} (output in {})", v->name, v->doc,
+                                              o.outputDir.string()),
+                                  v->run(o)) &&
+                     ok;
+            }
+            fmt::print("{}\n", ok ? "all checks passed" : "SOME CHECKS FAILED");
+            return ok ? 0 : 1;
+        }
+    } catch (const CaseError& e) {
+        fmt::print(stderr, "error: {}\n", e.what());
+        return 2;
+    } catch (const SimulationError& e) {
+        fmt::print(stderr, "\nsimulation stopped: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "error: {}\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,151 @@
+// `simulation.type = "dem"`: particles only, as in the default cluster-collapse case.
+#include "app/case_types.hpp"
+#include "core/error.hpp"
+#include "io/history.hpp"
+#include "io/particle_output.hpp"
+#include "io/progress.hpp"
+#include "particles/dem_case.hpp"
+#include "particles/insertion.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+namespace granula {
+
+void declareDemCase(Schema& s) {
+    declareDemKeys(s);
+}
+
+static double meanCoordination(const ContactDiagnostics& d, std::size_t n) {
+    return n ? 2.0 * double(d.contacts) / double(n) : 0.0;
+}
+
+void infoDemCase(const Case& c) {
+    const Material m = readMaterial(c);
+    const double r = c.real("particles.radius");
+    const double R = 0.5 * c.real("insertion.diameter");
+    const std::size_t n = c.has("insertion.count") ? std::size_t(c.integer("insertion.count"))
+                          : c.has("insertion.solid_fraction")
+                              ? particleCountFor(R, r, c.real("insertion.solid_fraction"))
+                              : 0;
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double tR = m.rayleighTime(r);
+    const double dt = demTimeStep(c, m, r);
+    const double steps = std::ceil(c.real("simulation.end_time") / dt);
+    // Per particle: state arrays, ~16 list entries (index, history, flags), walls' history.
+    const double bytes = double(n) * (4 * 24 + 4 * 8 + 16 * 29 + 6 * 25);
+    fmt::print("\nderived:\n");
+    fmt::print("  particles                {}  (solid fraction {:.4f} of the insertion sphere)\n",
+               n, double(n) * std::pow(r / R, 3));
+    fmt::print("  particle mass            {:.4e} kg each, {:.4e} kg in all\n", mass, mass * n);
+    fmt::print("  Rayleigh time            {:.4e} s\n", tR);
+    fmt::print("  DEM time step            {:.4e} s  ({:.3f} Rayleigh times{})\n", dt, dt / tR,
+               c.given("dem.time_step") ? ", given" : "");
+    fmt::print("  tangential stiffness k   {:.4g} N/m{}\n",
+               m.tangentialStiffness ? *m.tangentialStiffness
+                                     : 8.0 * m.effectiveShearModulus() * r / 2,
+               m.tangentialStiffness ? "" : " (Mindlin 8 G* rbar, equal particles)");
+    fmt::print("  steps to end time        {:.0f}\n", steps);
+    fmt::print("  estimated memory         {:.1f} MiB\n", bytes / (1024.0 * 1024.0));
+}
+
+int runDemCase(const Case& c, const RunOptions& o) {
+    DemSetup s = buildDem(c);
+    Dem& dem = *s.dem;
+    const std::size_t n = dem.particles().size();
+    fmt::print("inserted {} particles in {:.3f} s ({} attempts): solid fraction {:.4f}\n", n,
+               s.insertionSeconds, s.insertionAttempts, s.achievedSolidFraction);
+    fmt::print("time step {:.4e} s = {:.3f} Rayleigh times\n", s.dt, s.dt / s.rayleighTime);
+
+    const double endTime = c.real("simulation.end_time");
+    const double outEvery = c.real("output.interval");
+    const double histEvery = c.real("output.history_interval");
+    const bool vtk = c.boolean("output.vtk");
+    std::filesystem::create_directories(o.outputDir);
+    ParticleSnapshots snaps(o.outputDir);
+    HistoryCsv history(o.outputDir / "history.csv",
+                       {"time", "kinetic_energy", "elastic_energy", "contacts", "mean_coordination",
+                        "max_overlap_over_r"});
+
+    // The state at the last record that passed the checks: written if the run blows up.
+    std::vector<Vec3> goodX = dem.particles().position, goodV = dem.particles().velocity;
+    double goodTime = 0.0;
+    ContactDiagnostics goodDiag;
+
+    auto record = [&](bool snapshot) {
+        const auto& d = dem.diagnostics();
+        const double ke = dem.kineticEnergy();
+        const double mc = meanCoordination(d, n);
+        history.row(
+            {dem.time(), ke, d.elasticEnergy, double(d.contacts), mc, d.maxOverlapOverRadius});
+        // A step far too long or a wrong parameter shows as overlaps beyond the radius or a
+        // non-finite energy: stop with the last good state on disk.
+        if (!std::isfinite(ke) || !std::isfinite(d.elasticEnergy) || d.maxOverlapOverRadius > 1.0) {
+            std::string what =
+                !std::isfinite(ke) ? "kinetic energy is not finite"
+                : !std::isfinite(d.elasticEnergy)
+                    ? "elastic energy is not finite"
+                    : fmt::format("an overlap reached {:.3g} radii", d.maxOverlapOverRadius);
+            dem.particles().position = goodX;
+            dem.particles().velocity = goodV;
+            snaps.writeFile(o.outputDir / "last_good.vtu", dem, goodDiag);
+            throw SimulationError(fmt::format(
+                "blow-up at step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) written "
+                "to {}; try a smaller dem.time_step",
+                dem.steps(), dem.time(), what, goodTime, (o.outputDir / "last_good.vtu").string()));
+        }
+        goodX = dem.particles().position, goodV = dem.particles().velocity, goodTime = dem.time();
+        goodDiag = d;
+        if (snapshot && vtk) snaps.write(dem, d);
+    };
+
+    // Record the initial state.
+    dem.recordNextForces();
+    dem.computeForces();
+    record(true);
+
+    Progress progress(endTime);
+    double nextOut = outEvery, nextHist = histEvery;
+    const long totalSteps = long(std::ceil(endTime / s.dt - 1e-9));
+    long lastSteps = 0;
+    double lastWall = 0.0;
+    while (dem.steps() < totalSteps) {
+        const double tEnd = (dem.steps() + 1) * s.dt;
+        const bool last = dem.steps() + 1 == totalSteps;
+        const bool out = tEnd >= nextOut * (1 - 1e-12) || last;
+        const bool hist = tEnd >= nextHist * (1 - 1e-12) || out;
+        if (hist) dem.recordNextForces();
+        dem.step();
+        if (hist) {
+            record(out);
+            while (nextHist <= dem.time() * (1 + 1e-12)) nextHist += histEvery;
+            while (out && nextOut <= dem.time() * (1 + 1e-12)) nextOut += outEvery;
+            const double wall = progress.elapsed();
+            if (wall - lastWall > 0.0) {
+                const double rate = double(dem.steps() - lastSteps) / (wall - lastWall);
+                progress.update(dem.time(),
+                                fmt::format("steps/s {:.3g}  contacts/particle {:.2f}", rate,
+                                            meanCoordination(dem.diagnostics(), n)),
+                                last);
+            }
+            lastSteps = dem.steps(), lastWall = wall;
+        }
+    }
+    progress.finish();
+    const double wall = progress.elapsed();
+    const auto& d = dem.diagnostics();
+    fmt::print("done: {} steps of {} particles in {} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",
+               dem.steps(), n, formatDuration(wall), dem.steps() / wall,
+               dem.steps() * double(n) / wall);
+    fmt::print("final state: {} contacts, mean coordination {:.3f}, max overlap {:.3f} r, "
+               "kinetic energy {:.3e} J, {} neighbour-list builds\n",
+               d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
+               dem.neighbors().builds());
+    fmt::print("output: {}\n", o.outputDir.string());
+    return 0;
+}
+
+} // namespace granula

@@ -1,0 +1,24 @@
+#include "io/history.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace granula {
+
+HistoryCsv::HistoryCsv(const std::filesystem::path& file, const std::vector<std::string>& columns)
+    : out_(file), columns_(columns.size()) {
+    if (!out_) throw std::runtime_error("cannot write " + file.string());
+    for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
+    out_ << "\n";
+}
+
+void HistoryCsv::row(const std::vector<double>& values) {
+    if (values.size() != columns_) throw std::logic_error("history row of the wrong width");
+    for (std::size_t i = 0; i < values.size(); ++i)
+        out_ << (i ? "," : "") << fmt::format("{:.10g}", values[i]);
+    out_ << "\n";
+    out_.flush();
+}
+
+} // namespace granula

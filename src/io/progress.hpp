@@ -1,0 +1,27 @@
+#pragma once
+// One progress line for long runs: simulated time, % done, rates and ETA. On a terminal it is
+// redrawn in place; in a log (CI, batch jobs) a new line is printed every few seconds instead.
+#include <chrono>
+#include <string>
+
+namespace granula {
+
+class Progress {
+  public:
+    explicit Progress(double endTime);
+    // `fields` is extra text (e.g. "steps/s 1.2e5"); printed at most every `interval` s.
+    void update(double time, const std::string& fields, bool force = false);
+    void finish();
+    double elapsed() const;
+
+  private:
+    double endTime_;
+    bool tty_;
+    std::chrono::steady_clock::time_point start_, last_;
+    double interval_;
+    bool printed_ = false;
+};
+
+std::string formatDuration(double seconds);
+
+} // namespace granula

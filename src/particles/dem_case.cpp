@@ -1,0 +1,161 @@
+#include "particles/dem_case.hpp"
+
+#include "particles/insertion.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <numbers>
+
+namespace granula {
+
+void declareDemKeys(Schema& s) {
+    s.real("particles.radius", "m", "particle radius").positive();
+    s.real("particles.density", "kg/m^3", "particle density").positive();
+    s.real("particles.youngs_modulus", "Pa", "Young's modulus E").positive();
+    s.real("particles.poisson_ratio", "", "Poisson ratio nu").range(-1.0, 0.5, true, true);
+    s.real("particles.damping", "Pa s", "viscous damping gamma (eq. 5)").nonNegative();
+    s.real("particles.friction_coefficient", "", "Coulomb friction mu (eq. 7)").nonNegative();
+    s.real("particles.tangential_stiffness", "N/m", "k of eq. 7 (unset: Mindlin, 8 G* rbar)")
+        .positive()
+        .optional();
+    s.real("particles.cohesion_dry", "N/m^2", "dry cohesion omega_dry (eq. 6)").nonNegative();
+    s.real("particles.cohesion_wet", "N/m^2", "wet cohesion omega_wet, used where alpha >= 0.5")
+        .nonNegative()
+        .defaultsTo(0.0);
+
+    s.vector("insertion.centre", "m", "centre of the sphere the particles are placed in");
+    s.real("insertion.diameter", "m", "diameter of that sphere (the drop)").positive();
+    s.real("insertion.solid_fraction", "", "solid volume fraction to fill (or give count)")
+        .range(0.0, 0.38, true, false)
+        .optional();
+    s.integer("insertion.count", "number of particles (or give solid_fraction)")
+        .range(1, 1e8)
+        .optional();
+    s.integer("insertion.seed", "random seed of the insertion").range(0, 9.2e18).defaultsTo(1LL);
+
+    s.vector("domain.min", "m", "lower corner of the box");
+    s.vector("domain.max", "m", "upper corner of the box");
+    s.boolean("domain.walls", "the six box faces are walls").defaultsTo(true);
+    s.boolean("domain.wall_cohesion", "cohesion acts at the box walls").defaultsTo(true);
+    s.boolean("domain.wall_friction", "friction acts at the box walls").defaultsTo(true);
+    Schema& w = s.tableArray("walls", "extra plane walls");
+    w.vector("point", "m", "a point on the plane");
+    w.vector("normal", "", "normal, pointing to the particles' side (normalised)");
+    w.boolean("cohesion", "cohesion acts at this wall").defaultsTo(true);
+    w.boolean("friction", "friction acts at this wall").defaultsTo(true);
+
+    s.real("dem.time_step", "s", "DEM time step (unset: rayleigh_fraction x Rayleigh time)")
+        .positive()
+        .optional();
+    s.real("dem.rayleigh_fraction", "", "time step as a fraction of the Rayleigh time")
+        .range(0.0, 0.5, true, false)
+        .defaultsTo(0.2);
+    s.real("dem.skin", "m", "Verlet-list skin (unset: 0.2 radius)").positive().optional();
+
+    s.vector("body.gravity", "m/s^2", "gravitational acceleration").defaultsTo(Vec3{});
+    s.real("body.central_acceleration", "m/s^2", "uniform pull towards the insertion centre")
+        .nonNegative()
+        .defaultsTo(0.0);
+    s.real("body.central_pull_end", "s", "time the central pull stops (unset: never)")
+        .nonNegative()
+        .optional();
+    s.real("body.viscous_drag", "N s/m", "drag -c v on every particle")
+        .nonNegative()
+        .defaultsTo(0.0);
+}
+
+Material readMaterial(const Case& c) {
+    Material m;
+    m.density = c.real("particles.density");
+    m.youngsModulus = c.real("particles.youngs_modulus");
+    m.poissonRatio = c.real("particles.poisson_ratio");
+    m.damping = c.real("particles.damping");
+    m.friction = c.real("particles.friction_coefficient");
+    m.cohesionDry = c.real("particles.cohesion_dry");
+    m.cohesionWet = c.real("particles.cohesion_wet");
+    if (auto k = c.realIfSet("particles.tangential_stiffness")) m.tangentialStiffness = *k;
+    return m;
+}
+
+double demTimeStep(const Case& c, const Material& m, double radius) {
+    const double tR = m.rayleighTime(radius);
+    if (auto dt = c.realIfSet("dem.time_step")) {
+        // Beyond half the Rayleigh time the explicit step is unstable for these contacts.
+        if (*dt > 0.5 * tR)
+            c.fail("dem.time_step",
+                   fmt::format("above the stability limit: allowed (0, {:.4g}] s (0.5 x Rayleigh "
+                               "time {:.4g} s)",
+                               0.5 * tR, tR));
+        return *dt;
+    }
+    return c.real("dem.rayleigh_fraction") * tR;
+}
+
+DemSetup buildDem(const Case& c) {
+    DemSetup s;
+    s.material = readMaterial(c);
+    s.radius = c.real("particles.radius");
+    s.rayleighTime = s.material.rayleighTime(s.radius);
+    s.dt = demTimeStep(c, s.material, s.radius);
+
+    const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
+    for (int k = 0; k < 3; ++k)
+        if (!(hi[k] > lo[k])) c.fail("domain.max", "must exceed domain.min in every component");
+    const Vec3 centre = c.vector("insertion.centre");
+    const double R = 0.5 * c.real("insertion.diameter");
+    for (int k = 0; k < 3; ++k)
+        if (centre[k] - R < lo[k] || centre[k] + R > hi[k])
+            c.fail("insertion.diameter", "the insertion sphere must lie inside the domain box");
+    if (2.0 * s.radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
+
+    const bool hasFraction = c.has("insertion.solid_fraction"), hasCount = c.has("insertion.count");
+    if (hasFraction == hasCount)
+        c.fail("insertion.solid_fraction", "give exactly one of insertion.solid_fraction and "
+                                           "insertion.count");
+    s.count = hasCount ? std::size_t(c.integer("insertion.count"))
+                       : particleCountFor(R, s.radius, c.real("insertion.solid_fraction"));
+    if (double(s.count) * std::pow(s.radius / R, 3) > 0.38)
+        c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
+               "more particles than random insertion can place (solid fraction above 0.38)");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    InsertionResult ins;
+    try {
+        ins = insertInSphere(centre, R, s.radius, s.count,
+                             std::uint64_t(c.integer("insertion.seed")));
+    } catch (const std::runtime_error& e) {
+        c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction", e.what());
+    }
+    s.insertionSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.insertionAttempts = ins.attempts;
+    s.achievedSolidFraction = ins.solidFraction;
+
+    Particles p;
+    p.reserve(s.count);
+    for (const auto& x : ins.centres) p.add(x, Vec3{}, s.radius, s.material.density);
+
+    std::vector<Wall> walls;
+    if (c.boolean("domain.walls"))
+        walls =
+            boxWalls(lo, hi, c.boolean("domain.wall_cohesion"), c.boolean("domain.wall_friction"));
+    for (const auto& w : c.elements("walls")) {
+        const Vec3 n = w.vector("normal");
+        if (!(norm(n) > 0.0)) w.fail("normal", "must not be zero");
+        walls.push_back(
+            {w.vector("point"), n / norm(n), w.boolean("cohesion"), w.boolean("friction"), {}, {}});
+    }
+
+    const double skin = c.has("dem.skin") ? c.real("dem.skin") : 0.2 * s.radius;
+    s.dem = std::make_unique<Dem>(std::move(p), s.material, std::move(walls), s.dt, skin);
+    s.dem->body.gravity = c.vector("body.gravity");
+    s.dem->body.centralAcceleration = c.real("body.central_acceleration");
+    s.dem->body.centre = centre;
+    if (c.has("body.central_pull_end"))
+        s.dem->body.centralPullEnd = c.real("body.central_pull_end");
+    s.dem->body.viscousDrag = c.real("body.viscous_drag");
+    return s;
+}
+
+} // namespace granula

@@ -1,0 +1,142 @@
+#include "particles/neighbor_list.hpp"
+
+#include "particles/particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granula {
+
+bool NeighborList::needsRebuild(const Particles& p) const {
+    const std::size_t n = p.size();
+    if (positionAtBuild_.size() != n || builds_ == 0) return true;
+    const double limit2 = 0.25 * skin_ * skin_;
+    int rebuild = 0;
+    const Vec3* x = p.position.data();
+    const Vec3* x0 = positionAtBuild_.data();
+#pragma omp parallel for schedule(static) reduction(| : rebuild)
+    for (std::size_t i = 0; i < n; ++i)
+        if (norm2(x[i] - x0[i]) > limit2) rebuild = 1;
+    return rebuild != 0;
+}
+
+void NeighborList::build(const Particles& p) {
+    const std::size_t n = p.size();
+    const Vec3* x = p.position.data();
+    const double* r = p.radius.data();
+
+    // Keep the old list to carry contact state over.
+    oldOffset_.swap(offset);
+    oldNeighbor_.swap(neighbor);
+    oldShear_.swap(shear);
+    oldFlags_.swap(flags);
+
+    // Bin particles into cubic cells of edge >= the largest cut-off.
+    Vec3 lo = n ? x[0] : Vec3{}, hi = lo;
+    for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c)
+            lo[c] = std::min(lo[c], x[i][c]), hi[c] = std::max(hi[c], x[i][c]);
+    const double cutoff = 2.0 * p.maxRadius() + skin_;
+    if (!(cutoff > 0.0) || !std::isfinite(hi.x - lo.x + hi.y - lo.y + hi.z - lo.z))
+        throw std::runtime_error("neighbour list: particle positions are not finite");
+    int nc[3];
+    for (int c = 0; c < 3; ++c)
+        nc[c] = std::max(1, std::min(1024, int((hi[c] - lo[c]) / cutoff) + 1));
+    const double inv = 1.0 / cutoff;
+    const std::size_t ncell = std::size_t(nc[0]) * nc[1] * nc[2];
+    cellStart_.assign(ncell + 1, 0);
+    cellOf_.resize(n);
+    sorted_.resize(n);
+    auto cellCoord = [&](double v, int c) {
+        return std::min(nc[c] - 1, std::max(0, int((v - lo[c]) * inv)));
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t cell =
+            cellCoord(x[i].x, 0) + nc[0] * (cellCoord(x[i].y, 1) + nc[1] * cellCoord(x[i].z, 2));
+        cellOf_[i] = cell;
+        ++cellStart_[cell + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) cellStart_[c + 1] += cellStart_[c];
+    count_.assign(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) sorted_[count_[cellOf_[i]]++] = std::uint32_t(i);
+
+    // Two passes over the stencil (count, then fill) so the list is built in parallel into one
+    // contiguous array, in a deterministic order independent of the thread count.
+    offset.assign(n + 1, 0);
+    auto visit = [&](std::size_t i, auto&& emit) {
+        const int ci = cellOf_[i] % nc[0], cj = (cellOf_[i] / nc[0]) % nc[1],
+                  ck = cellOf_[i] / (nc[0] * nc[1]);
+        for (int dk = -1; dk <= 1; ++dk) {
+            const int k = ck + dk;
+            if (k < 0 || k >= nc[2]) continue;
+            for (int dj = -1; dj <= 1; ++dj) {
+                const int j = cj + dj;
+                if (j < 0 || j >= nc[1]) continue;
+                for (int di = -1; di <= 1; ++di) {
+                    const int ii = ci + di;
+                    if (ii < 0 || ii >= nc[0]) continue;
+                    const std::size_t cell = ii + std::size_t(nc[0]) * (j + std::size_t(nc[1]) * k);
+                    for (std::uint32_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
+                        const std::uint32_t jj = sorted_[s];
+                        if (jj <= i) continue;
+                        const double cut = r[i] + r[jj] + skin_;
+                        if (norm2(x[i] - x[jj]) < cut * cut) emit(jj);
+                    }
+                }
+            }
+        }
+    };
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t c = 0;
+        visit(i, [&](std::uint32_t) { ++c; });
+        offset[i + 1] = c;
+    }
+    for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+    neighbor.resize(offset[n]);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t k = offset[i];
+        visit(i, [&](std::uint32_t j) { neighbor[k++] = j; });
+        std::sort(neighbor.begin() + offset[i], neighbor.begin() + offset[i + 1]);
+    }
+
+    // Carry contact state over: both lists hold i's neighbours sorted, so a merge finds them.
+    shear.assign(neighbor.size(), Vec3{});
+    flags.assign(neighbor.size(), 0);
+    if (oldOffset_.size() == n + 1) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint32_t a = oldOffset_[i], b = offset[i];
+            const std::uint32_t aEnd = oldOffset_[i + 1], bEnd = offset[i + 1];
+            while (a < aEnd && b < bEnd) {
+                if (oldNeighbor_[a] < neighbor[b])
+                    ++a;
+                else if (neighbor[b] < oldNeighbor_[a])
+                    ++b;
+                else {
+                    shear[b] = oldShear_[a];
+                    flags[b] = oldFlags_[a];
+                    ++a, ++b;
+                }
+            }
+        }
+    }
+    positionAtBuild_.assign(x, x + n);
+    ++builds_;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> bruteForcePairs(const Particles& p,
+                                                                     double skin) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const double cut = p.radius[i] + p.radius[j] + skin;
+            if (norm2(p.position[i] - p.position[j]) < cut * cut)
+                out.emplace_back(std::uint32_t(i), std::uint32_t(j));
+        }
+    return out;
+}
+
+} // namespace granula

@@ -1,0 +1,39 @@
+#include "validation/validation.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace granula {
+
+const std::vector<Validation>& validations() {
+    static const std::vector<Validation> v = {
+        {"dem", "DEM contact law: Hertz time, restitution, cohesive equilibrium, friction",
+         validateDem},
+    };
+    return v;
+}
+
+Check makeCheck(std::string name, double measured, double tolerance, std::string detail) {
+    Check c;
+    c.name = std::move(name);
+    c.measured = measured;
+    c.tolerance = tolerance;
+    c.passed = std::isfinite(measured) && std::abs(measured) <= tolerance;
+    c.detail = std::move(detail);
+    return c;
+}
+
+bool reportChecks(const std::string& name, const std::vector<Check>& checks) {
+    bool all = true;
+    fmt::print("{}\n", name);
+    fmt::print("  {:<52} {:>12} {:>12}  {}\n", "check", "error", "tolerance", "result");
+    for (const auto& c : checks) {
+        fmt::print("  {:<52} {:>12.3e} {:>12.3e}  {}{}\n", c.name, c.measured, c.tolerance,
+                   c.passed ? "pass" : "FAIL", c.detail.empty() ? "" : "  (" + c.detail + ")");
+        all = all && c.passed;
+    }
+    return all;
+}
+
+} // namespace granula

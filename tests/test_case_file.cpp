@@ -1,0 +1,164 @@
+// Case-file checking: every error class names the key (and where useful the line, the range
+// and the closest valid key).
+#include "app/case_types.hpp"
+#include "core/case_file.hpp"
+#include "particles/dem_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace granula;
+
+namespace {
+
+const char* kBase = R"(
+[simulation]
+type = "dem"
+end_time = 1e-4
+[output]
+interval = 1e-5
+history_interval = 1e-6
+[particles]
+radius = 10e-6
+density = 2000.0
+youngs_modulus = 1.7e6
+poisson_ratio = 0.35
+damping = 0.2
+friction_coefficient = 2.0
+cohesion_dry = 150e3
+[insertion]
+centre = [5e-4, 5e-4, 5e-4]
+diameter = 200e-6
+solid_fraction = 0.3
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1e-3, 1e-3, 1e-3]
+)";
+
+Schema demSchema() {
+    Schema s;
+    declareCommonKeys(s);
+    declareDemCase(s);
+    return s;
+}
+
+// Returns the error message, or "" if the case was accepted.
+std::string errorOf(const std::string& text, std::vector<std::string> overrides = {},
+                    std::string* key = nullptr) {
+    Schema s = demSchema();
+    try {
+        Case c = parseCase(text, "case.toml", s, overrides);
+        buildDem(c);
+    } catch (const CaseError& e) {
+        if (key) *key = e.key();
+        return e.what();
+    }
+    return "";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+    auto p = s.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    return s.replace(p, from.size(), to);
+}
+
+} // namespace
+
+TEST(CaseFile, BaseCaseIsAccepted) {
+    EXPECT_EQ(errorOf(kBase), "");
+}
+
+TEST(CaseFile, UnknownKeyNamesKeyLineAndClosestValidKey) {
+    std::string key;
+    const auto e = errorOf(replace(kBase, "radius = 10e-6", "raduis = 10e-6"), {}, &key);
+    EXPECT_EQ(key, "particles.raduis");
+    EXPECT_NE(e.find("case.toml:9"), std::string::npos) << e;
+    EXPECT_NE(e.find("did you mean 'particles.radius'"), std::string::npos) << e;
+}
+
+TEST(CaseFile, UnknownTableIsAnError) {
+    const auto e = errorOf(std::string(kBase) + "[partcles]\nradius = 1.0\n");
+    EXPECT_NE(e.find("unknown key 'partcles"), std::string::npos) << e;
+}
+
+TEST(CaseFile, MissingRequiredKeyNamesKeyAndRange) {
+    std::string key;
+    const auto e = errorOf(replace(kBase, "poisson_ratio = 0.35\n", ""), {}, &key);
+    EXPECT_EQ(key, "particles.poisson_ratio");
+    EXPECT_NE(e.find("missing required key 'particles.poisson_ratio'"), std::string::npos) << e;
+    EXPECT_NE(e.find("(-1, 0.5)"), std::string::npos) << e;
+}
+
+TEST(CaseFile, WrongTypeNamesKey) {
+    std::string key;
+    const auto e = errorOf(replace(kBase, "density = 2000.0", "density = \"heavy\""), {}, &key);
+    EXPECT_EQ(key, "particles.density");
+    EXPECT_NE(e.find("wrong type"), std::string::npos) << e;
+}
+
+TEST(CaseFile, OutOfRangeNamesKeyAndAllowedRange) {
+    std::string key;
+    auto e = errorOf(replace(kBase, "radius = 10e-6", "radius = -1e-6"), {}, &key);
+    EXPECT_EQ(key, "particles.radius");
+    EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+    EXPECT_NE(e.find("(0, inf) m"), std::string::npos) << e;
+    e = errorOf(replace(kBase, "poisson_ratio = 0.35", "poisson_ratio = 0.5"), {}, &key);
+    EXPECT_EQ(key, "particles.poisson_ratio");
+    EXPECT_NE(e.find("(-1, 0.5)"), std::string::npos) << e;
+}
+
+TEST(CaseFile, TimeStepAboveStabilityLimitIsRefused) {
+    std::string key;
+    const auto e = errorOf(std::string(kBase) + "[dem]\ntime_step = 1e-5\n", {}, &key);
+    EXPECT_EQ(key, "dem.time_step");
+    EXPECT_NE(e.find("stability limit"), std::string::npos) << e;
+}
+
+TEST(CaseFile, NonPhysicalCombinationsAreRefused) {
+    std::string key;
+    // Both or neither of count and solid_fraction.
+    auto e = errorOf(replace(kBase, "solid_fraction = 0.3", "solid_fraction = 0.3\ncount = 10"), {},
+                     &key);
+    EXPECT_EQ(key, "insertion.solid_fraction");
+    // A drop that does not fit the box.
+    e = errorOf(replace(kBase, "diameter = 200e-6", "diameter = 2e-3"), {}, &key);
+    EXPECT_EQ(key, "insertion.diameter");
+    // An unknown simulation type lists the valid ones.
+    e = errorOf(replace(kBase, "type = \"dem\"", "type = \"dme\""), {}, &key);
+    EXPECT_EQ(key, "simulation.type");
+    EXPECT_NE(e.find("\"dem\""), std::string::npos) << e;
+}
+
+TEST(CaseFile, SetOverridesAndAreCheckedToo) {
+    Schema s = demSchema();
+    Case c =
+        parseCase(kBase, "case.toml", s, {"particles.damping=0.5", "dem.rayleigh_fraction=0.1"});
+    EXPECT_DOUBLE_EQ(c.real("particles.damping"), 0.5);
+    EXPECT_EQ(c.where("particles.damping"), "--set");
+    EXPECT_TRUE(c.given("dem.rayleigh_fraction"));
+    std::string key;
+    errorOf(kBase, {"particles.dampign=0.5"}, &key);
+    EXPECT_EQ(key, "particles.dampign");
+    errorOf(kBase, {"particles.damping=-1"}, &key);
+    EXPECT_EQ(key, "particles.damping");
+}
+
+TEST(CaseFile, ResolvedCaseShowsDefaultsAndRoundTrips) {
+    Schema s = demSchema();
+    Case c = parseCase(kBase, "case.toml", s);
+    const std::string t = c.toToml();
+    EXPECT_NE(t.find("rayleigh_fraction = 0.2"), std::string::npos) << t;
+    EXPECT_NE(t.find("default"), std::string::npos);
+    Schema s2 = demSchema();
+    Case again = parseCase(t, "resolved.toml", s2);
+    EXPECT_DOUBLE_EQ(again.real("particles.cohesion_dry"), 150e3);
+    EXPECT_EQ(again.vector("insertion.centre").y, 5e-4);
+}
+
+TEST(CaseFile, WallArrayElementsAreChecked) {
+    std::string key;
+    errorOf(std::string(kBase) + "[[walls]]\npoint = [0.0, 0.0, 0.0]\nnormall = [0.0, 0.0, 1.0]\n",
+            {}, &key);
+    EXPECT_EQ(key, "walls[0].normall");
+}

@@ -1,0 +1,155 @@
+// Engine-level properties: history across rebuilds, momentum, neighbour lists, threads, wet/dry.
+#include "particles/cohesion.hpp"
+#include "particles/dem.hpp"
+#include "particles/insertion.hpp"
+#include "validation/dem_scenarios.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <numbers>
+#include <random>
+#include <set>
+
+using namespace granula;
+
+namespace {
+
+const double r = kTableTwoRadius;
+
+Particles cluster(std::size_t n, std::uint64_t seed, double solidFraction = 0.3) {
+    const double R = r * std::cbrt(double(n) / solidFraction);
+    auto ins = insertInSphere({0, 0, 0}, R, r, n, seed);
+    Particles p;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (const auto& x : ins.centres) p.add(x, {u(rng), u(rng), u(rng)}, r, 2000);
+    return p;
+}
+
+// Pull a cluster together so it has many contacts, with friction history.
+std::unique_ptr<Dem> collapsed(std::size_t n, long steps) {
+    Material m = tableTwoMaterial();
+    auto dem = std::make_unique<Dem>(cluster(n, 7), m, std::vector<Wall>{}, 0.2 * m.rayleighTime(r),
+                                     0.2 * r);
+    dem->body.centralAcceleration = 3000;
+    for (long s = 0; s < steps; ++s) dem->step();
+    return dem;
+}
+
+} // namespace
+
+TEST(NeighborList, EqualsBruteForceOnRandomConfigurations) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        Particles p = cluster(600, seed, 0.2);
+        // Random positions too, not only the packing.
+        std::mt19937_64 rng(seed);
+        std::uniform_real_distribution<double> u(-1.5e-4, 1.5e-4);
+        for (std::size_t i = 0; i < 100; ++i) p.position[i] = {u(rng), u(rng), u(rng)};
+        NeighborList list;
+        list.setSkin(0.3 * r);
+        list.build(p);
+        std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (auto k = list.offset[i]; k < list.offset[i + 1]; ++k)
+                got.insert({std::uint32_t(i), list.neighbor[k]});
+        auto ref = bruteForcePairs(p, 0.3 * r);
+        EXPECT_EQ(got.size(), list.pairs()); // no duplicates
+        EXPECT_EQ(std::set(ref.begin(), ref.end()), got);
+    }
+}
+
+TEST(ContactHistory, SurvivesRebuildAndIsDroppedWhenTheContactOpens) {
+    auto dem = collapsed(300, 3000);
+    auto& nl = dem->neighbors();
+    std::set<std::tuple<std::uint32_t, std::uint32_t, double, double, double>> before;
+    for (std::size_t i = 0; i < dem->particles().size(); ++i)
+        for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+            if (nl.flags[k])
+                before.insert({std::uint32_t(i), nl.neighbor[k], nl.shear[k].x, nl.shear[k].y,
+                               nl.shear[k].z});
+    ASSERT_GT(before.size(), 100u);
+    nl.build(dem->particles());
+    std::set<std::tuple<std::uint32_t, std::uint32_t, double, double, double>> after;
+    for (std::size_t i = 0; i < dem->particles().size(); ++i)
+        for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+            if (nl.flags[k])
+                after.insert({std::uint32_t(i), nl.neighbor[k], nl.shear[k].x, nl.shear[k].y,
+                              nl.shear[k].z});
+    EXPECT_EQ(before, after);
+    // Nonzero history exists (friction was active).
+    EXPECT_TRUE(
+        std::any_of(before.begin(), before.end(), [](auto& t) { return std::get<2>(t) != 0.0; }));
+    // Move particle 0 far away: its contacts open and their history goes.
+    dem->particles().position[0] += Vec3{1e-3, 0, 0};
+    dem->computeForces();
+    for (auto k = nl.offset[0]; k < nl.offset[1]; ++k) {
+        EXPECT_EQ(nl.flags[k], 0);
+        EXPECT_EQ(norm2(nl.shear[k]), 0.0);
+    }
+}
+
+TEST(Momentum, IsolatedCohesiveClusterConservesMomentum) {
+    Material m = tableTwoMaterial();
+    Dem dem(cluster(400, 3), m, {}, 0.2 * m.rayleighTime(r), 0.2 * r);
+    auto momentum = [&] {
+        Vec3 p{};
+        for (std::size_t i = 0; i < dem.particles().size(); ++i)
+            p += dem.particles().mass[i] * dem.particles().velocity[i];
+        return p;
+    };
+    const Vec3 p0 = momentum();
+    double scale = 0;
+    for (std::size_t i = 0; i < dem.particles().size(); ++i)
+        scale += dem.particles().mass[i] * norm(dem.particles().velocity[i]);
+    for (int s = 0; s < 2000; ++s) dem.step();
+    dem.recordNextForces();
+    dem.step();
+    EXPECT_GT(dem.diagnostics().contacts, 100); // it did collide
+    EXPECT_LT(norm(momentum() - p0) / scale, 1e-13);
+}
+
+TEST(Threads, OneAndTwoThreadsAgreeToRoundOff) {
+    auto run = [](int threads) {
+        omp_set_num_threads(threads);
+        auto dem = collapsed(500, 1500);
+        omp_set_num_threads(2);
+        return dem->particles().position;
+    };
+    const auto a = run(1), b = run(2);
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(a[i] - b[i]));
+    // Contacts amplify round-off differences over many steps; far below the radius still.
+    EXPECT_LT(worst, 1e-9 * r * 1e3);
+}
+
+TEST(WetDry, ContactDriesOnceAlphaFallsAndNeverRewets) {
+    Material m = tableTwoMaterial();
+    m.friction = 0;
+    Particles p;
+    p.add({-r + 0.1 * r, 0, 0}, {}, r, m.density);
+    p.add({r - 0.1 * r, 0, 0}, {}, r, m.density);
+    Dem dem(std::move(p), m, {}, 0.1 * m.rayleighTime(r), 0.2 * r);
+    Grid g{4, 4, 4, {-2 * r, -2 * r, -2 * r}, r};
+    std::vector<double> alpha(g.cells(), 1.0);
+    dem.setLiquidFraction({&g, &alpha});
+    // A new contact where alpha >= 0.5: wet (the constructor's evaluation had no liquid, so
+    // reset its state first).
+    dem.neighbors().flags.assign(dem.neighbors().flags.size(), 0);
+    dem.computeForces();
+    const auto flags = [&] { return dem.neighbors().flags[0]; };
+    EXPECT_EQ(flags() & kDry, 0);
+    const Vec3 fWet = dem.particles().force[0];
+    std::fill(alpha.begin(), alpha.end(), 0.2);
+    dem.computeForces();
+    EXPECT_NE(flags() & kDry, 0);
+    const Vec3 fDry = dem.particles().force[0];
+    // Dry cohesion is stronger: particle 0 (on the left) is pulled harder to the right.
+    EXPECT_NEAR((fDry.x - fWet.x) /
+                    (std::numbers::pi * intersectionRadius2(r, r, 1.8 * r * 1.8 * r)),
+                m.cohesionDry - m.cohesionWet, 1e-6 * m.cohesionDry);
+    std::fill(alpha.begin(), alpha.end(), 1.0);
+    dem.computeForces();
+    EXPECT_NE(flags() & kDry, 0) << "a dried bond must not re-wet";
+}
