@@ -146,6 +146,7 @@ template <bool Record> void Dem::finishForces(std::size_t i, ContactDiagnostics*
 
 void Dem::computeForces() {
     const std::size_t n = p_.size();
+    if (couplingForces) couplingForces(time_, p_);
     const bool record = recordNext_;
     recordNext_ = false;
     const int maxThreads = omp_get_max_threads();

@@ -8,6 +8,7 @@
 #include "particles/particles.hpp"
 #include "particles/walls.hpp"
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -61,6 +62,11 @@ class Dem {
     ContactLaw& law() { return law_; }
     const Material& material() const { return material_; }
     BodyForces body;
+    // The coupling's hook: called once at the start of every force evaluation, with the
+    // positions already advanced, to fill particles.external (e.g. capillary force and drag
+    // from the current fluid fields). One call per evaluation, not per particle. Unset: the
+    // external forces are whatever the caller left in the array.
+    std::function<void(double time, Particles&)> couplingForces;
 
     // Forces at the current positions and (half-step) velocities; step() calls it.
     void computeForces();
