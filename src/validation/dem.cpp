@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -99,10 +100,10 @@ std::vector<Check> validateDem(const ValidationOptions& o) {
     Material loose = cohesive;
     loose.cohesionDry = loose.cohesionWet = 0;
     const auto apart = cohesivePairAtRest(loose, r, 0.02 * r, 2e-4, dtFrac);
-    checks.push_back(makeCheck("without cohesion the pair separates",
-                               apart.distance > 2 * r ? 0.0 : 1.0, 0.0,
-                               fmt::format("gap {:.3g} m, speed {:.3g} m/s", apart.distance - 2 * r,
-                                           apart.separatingSpeed)));
+    checks.push_back(makeCheck("without cohesion: overlap left / r",
+                               std::max(0.0, 2 * r - apart.distance) / r, 0.0,
+                               fmt::format("gap {:.3g} m, separating at {:.3g} m/s",
+                                           apart.distance - 2 * r, apart.separatingSpeed)));
 
     // 4. Friction at a wall: stick below mu F_n, slide with mu F_n above it.
     Material fr = tableTwoMaterial();
@@ -114,9 +115,9 @@ std::vector<Check> validateDem(const ValidationOptions& o) {
     const double dur = o.reduced ? 4e-4 : 1e-3;
     const auto stick = slidingOnWall(fr, r, fn, 0.3 * mu * fn, dur, dtFrac);
     // Sticking, the tangential spring stretches at most 2 F/kt (it starts from rest).
-    checks.push_back(makeCheck(
-        "stick: slip / (2 F / kt)", stick.slip / (2 * 0.3 * mu * fn / kt) > 1.05 ? 1.0 : 0.0, 0.0,
-        fmt::format("slip {:.3g} m, bound {:.3g} m", stick.slip, 2 * 0.3 * mu * fn / kt)));
+    const double bound = 2 * 0.3 * mu * fn / kt;
+    checks.push_back(makeCheck("stick at 0.3 mu F_n: slip / (2 F / kt)", stick.slip / bound, 1.0,
+                               fmt::format("slip {:.3g} m, bound {:.3g} m", stick.slip, bound)));
     const auto slide = slidingOnWall(fr, r, fn, 1.5 * mu * fn, dur, dtFrac);
     row("slide: tangential force / (mu F_n)", slide.tangentialForce, mu * fn, 5e-3);
     return checks;

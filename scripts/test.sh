@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds with warnings as errors and runs the whole test suite, then the unit tests again
+# under AddressSanitizer + UndefinedBehaviorSanitizer, and checks the formatting.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+jobs=$(nproc)
+
+cmake -S . -B build-ci -DCMAKE_BUILD_TYPE=Release -DGRANULA_WERROR=ON
+cmake --build build-ci -j"$jobs"
+(cd build-ci && ctest --output-on-failure -j"$jobs" --timeout 900)
+
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANULA_WERROR=ON -DGRANULA_SANITIZE=ON \
+      -DGRANULA_BENCH=OFF
+cmake --build build-asan -j"$jobs" --target granula_tests
+# Leak checking is off: the MPI runtime under hypre keeps allocations alive until exit.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ./build-asan/granula_tests --gtest_brief=1 --gtest_filter="${GRANULA_ASAN_FILTER:-*}"
+
+files=$(git ls-files 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'bench/*.cpp')
+if ! clang-format --dry-run --Werror $files; then
+  echo "formatting differs from .clang-format: run clang-format -i on the files above"; exit 1
+fi
+echo "all tests passed"

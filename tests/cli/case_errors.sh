@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Bad input stops before any work, exit code 2, with a message naming the key.
+set -uo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail=0
+expect() { # expect "pattern" args...
+  local pat=$1; shift
+  msg=$("$granula" "$@" 2>&1); rc=$?
+  if [ $rc -ne 2 ] || ! grep -q -- "$pat" <<<"$msg"; then echo "FAILED: $* -> rc $rc: $msg"; fail=1; fi
+}
+c="$src/cases/cluster_collapse.toml"
+sed 's/^radius = /raduis = /' "$c" > "$out/typo.toml"
+expect "did you mean 'particles.radius'" info "$out/typo.toml"
+expect "particles.poisson_ratio = 0.7 is out of range" run "$c" -o "$out/x" --set particles.poisson_ratio=0.7
+expect "dem.time_step" run "$c" -o "$out/x" --set dem.time_step=1e-5
+expect "particles.density has the wrong type" info "$c" --set 'particles.density="x"'
+grep -v "^youngs_modulus" "$c" > "$out/missing.toml"
+expect "missing required key 'particles.youngs_modulus'" info "$out/missing.toml"
+test ! -e "$out/x/history.csv" || { echo "a refused case started running"; fail=1; }
+exit $fail
