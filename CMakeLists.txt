@@ -55,7 +55,7 @@ if(GRANULA_TESTS)
   add_executable(granula_tests ${GRANULA_TEST_SOURCES})
   target_link_libraries(granula_tests PRIVATE granula_lib GTest::gtest GTest::gtest_main)
   include(GoogleTest)
-  gtest_discover_tests(granula_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+  gtest_discover_tests(granula_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   # End-to-end command-line tests run the real executable.
   file(GLOB GRANULA_CLI_TESTS CONFIGURE_DEPENDS tests/cli/*.sh)
   foreach(t ${GRANULA_CLI_TESTS})

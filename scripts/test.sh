@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 jobs=$(nproc)
+# Tests run side by side (ctest -j): threads that spin-wait for a busy core would stall them.
+export OMP_WAIT_POLICY=PASSIVE
 
 cmake -S . -B build-ci -DCMAKE_BUILD_TYPE=Release -DGRANULA_WERROR=ON
 cmake --build build-ci -j"$jobs"

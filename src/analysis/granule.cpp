@@ -1,0 +1,168 @@
+#include "analysis/granule.hpp"
+
+#include "analysis/convex_hull.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <unordered_map>
+
+namespace granula {
+
+namespace {
+
+constexpr double kTouch = 1.0 + 1e-9; // touching spheres (lattices) count as in contact
+
+// Calls f(i, j, d) for every pair within r_i + r_j (times kTouch), using a hash of cells.
+template <class F>
+void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&& f) {
+    if (x.empty()) return;
+    const double h = 2.0 * *std::max_element(r.begin(), r.end()) * kTouch;
+    auto key = [&](long i, long j, long k) { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
+    std::unordered_multimap<long, std::uint32_t> cells;
+    cells.reserve(x.size());
+    auto cell = [&](const Vec3& p, int c) { return long(std::floor(p[c] / h)); };
+    for (std::uint32_t i = 0; i < x.size(); ++i) cells.emplace(key(cell(x[i], 0), cell(x[i], 1), cell(x[i], 2)), i);
+    for (std::uint32_t i = 0; i < x.size(); ++i) {
+        const long ci = cell(x[i], 0), cj = cell(x[i], 1), ck = cell(x[i], 2);
+        for (long a = -1; a <= 1; ++a)
+            for (long b = -1; b <= 1; ++b)
+                for (long c = -1; c <= 1; ++c) {
+                    auto range = cells.equal_range(key(ci + a, cj + b, ck + c));
+                    for (auto it = range.first; it != range.second; ++it) {
+                        const std::uint32_t j = it->second;
+                        if (j <= i) continue;
+                        // Hash collisions can bring far cells: the distance test filters them.
+                        const double d = norm(x[i] - x[j]);
+                        if (d <= (r[i] + r[j]) * kTouch) f(i, j, d);
+                    }
+                }
+    }
+}
+
+} // namespace
+
+double lensVolume(double a, double b, double d) {
+    if (d >= a + b) return 0.0;
+    const double small = std::min(a, b);
+    if (d <= std::abs(a - b)) return 4.0 / 3.0 * std::numbers::pi * small * small * small;
+    const double t = a + b - d;
+    return std::numbers::pi * t * t * (d * d + 2 * d * b - 3 * b * b + 2 * d * a + 6 * a * b - 3 * a * a) /
+           (12.0 * d);
+}
+
+double sphereInBallVolume(double r, double s, double R) {
+    const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    if (s + r <= R) return v;
+    if (s >= R + r) return 0.0;
+    return lensVolume(r, R, s);
+}
+
+std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x, const std::vector<double>& r) {
+    std::vector<std::uint32_t> parent(x.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t i) {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double) {
+        const auto a = find(i), b = find(j);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    });
+    std::vector<std::uint32_t> size(x.size(), 0);
+    for (std::uint32_t i = 0; i < x.size(); ++i) ++size[find(i)];
+    const auto root = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t i = 0; i < x.size(); ++i)
+        if (find(i) == root) out.push_back(i);
+    return out;
+}
+
+double unionVolume(const std::vector<Vec3>& x, const std::vector<double>& r) {
+    double v = 0.0;
+    for (double ri : r) v += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) { v -= lensVolume(r[i], r[j], d); });
+    return v;
+}
+
+GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<double>& rAll) {
+    GranuleMeasures m;
+    m.particles = xAll.size();
+    if (xAll.empty()) return m;
+    const auto idx = largestCluster(xAll, rAll);
+    std::vector<Vec3> x;
+    std::vector<double> r;
+    for (auto i : idx) x.push_back(xAll[i]), r.push_back(rAll[i]);
+    m.granule = x.size();
+    m.strays = m.particles - m.granule;
+
+    double mass = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double w = r[i] * r[i] * r[i];
+        m.centreOfMass += w * x[i];
+        mass += w;
+    }
+    m.centreOfMass = m.centreOfMass / mass;
+    double rg2 = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double s = norm(x[i] - m.centreOfMass);
+        m.outerRadius = std::max(m.outerRadius, s + r[i]);
+        rg2 += s * s;
+    }
+    m.radiusOfGyration = std::sqrt(rg2 / double(x.size()));
+
+    long contacts = 0;
+    double lensInside = 0;
+    m.solidVolume = 0;
+    for (double ri : r) m.solidVolume += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+    std::vector<std::pair<Vec3, double>> lenses; // contact point, lens volume
+    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) {
+        ++contacts;
+        const double lens = lensVolume(r[i], r[j], d);
+        m.solidVolume -= lens;
+        lenses.push_back({0.5 * (x[i] + x[j]), lens});
+    });
+    m.meanCoordination = 2.0 * double(contacts) / double(x.size());
+
+    const double rMean = std::accumulate(r.begin(), r.end(), 0.0) / double(r.size());
+    if (x.size() >= 4) {
+        try {
+            m.hullVolume = sphereHullVolume(x, rMean);
+        } catch (const std::exception&) {
+            m.hullVolume = 0; // a flat or tiny cluster has no hull volume
+        }
+    }
+    if (m.hullVolume > 0) {
+        m.packingDensityHull = m.solidVolume / m.hullVolume;
+        m.equivalentRadius = std::cbrt(3.0 * m.hullVolume / (4.0 * std::numbers::pi));
+        double inside = 0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            inside += sphereInBallVolume(r[i], norm(x[i] - m.centreOfMass), m.equivalentRadius);
+        for (const auto& [p, lens] : lenses)
+            if (norm(p - m.centreOfMass) < m.equivalentRadius) lensInside += lens;
+        m.packingDensityEquivalentSphere =
+            (inside - lensInside) / (4.0 / 3.0 * std::numbers::pi * std::pow(m.equivalentRadius, 3));
+    }
+    return m;
+}
+
+std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vector<double>& r,
+                                     const Vec3& centre, double width, double maxRadius) {
+    const int n = std::max(1, int(std::ceil(maxRadius / width)));
+    std::vector<RadialBin> bins(n);
+    std::vector<double> inBall(n + 1, 0.0); // solid inside radius k*width
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double s = norm(x[i] - centre);
+        for (int k = 1; k <= n; ++k) inBall[k] += sphereInBallVolume(r[i], s, k * width);
+    }
+    for (int k = 0; k < n; ++k) {
+        bins[k].inner = k * width;
+        bins[k].outer = (k + 1) * width;
+        const double shell = 4.0 / 3.0 * std::numbers::pi * (std::pow(bins[k].outer, 3) - std::pow(bins[k].inner, 3));
+        bins[k].solidFraction = (inBall[k + 1] - inBall[k]) / shell;
+    }
+    return bins;
+}
+
+} // namespace granula
