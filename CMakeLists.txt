@@ -15,6 +15,10 @@ option(GRANULA_TESTS "Build the unit tests" ON)
 option(GRANULA_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12's libstdc++ raises a false -Wrestrict on std::string concatenation at -O3 (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(GRANULA_WERROR)
   add_compile_options(-Werror)
 endif()

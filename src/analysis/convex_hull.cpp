@@ -25,8 +25,8 @@ HullMeasures convexHull(const std::vector<Vec3>& points) {
     qh_zero(qh, stderr);
     char options[] = "qhull Qt FA";
     FILE* devnull = std::fopen("/dev/null", "w");
-    const int err = qh_new_qhull(qh, 3, int(points.size()), coords.data(), False, options,
-                                 nullptr, devnull);
+    const int err =
+        qh_new_qhull(qh, 3, int(points.size()), coords.data(), False, options, nullptr, devnull);
     HullMeasures h;
     if (!err) {
         h.volume = qh->totvol;
@@ -70,7 +70,8 @@ HullMeasures convexHull(const std::vector<Vec3>& points) {
 
 double sphereHullVolume(const std::vector<Vec3>& centres, double r) {
     const HullMeasures h = convexHull(centres);
-    return h.volume + h.area * r + h.meanBreadthTerm * r * r + 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    return h.volume + h.area * r + h.meanBreadthTerm * r * r +
+           4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
 
 } // namespace granula

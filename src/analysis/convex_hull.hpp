@@ -9,8 +9,8 @@
 namespace granula {
 
 struct HullMeasures {
-    double volume = 0;       // V of the hull of the points
-    double area = 0;         // S
+    double volume = 0;          // V of the hull of the points
+    double area = 0;            // S
     double meanBreadthTerm = 0; // M (integral of mean curvature over the edges)
     int facets = 0;
 };

@@ -19,11 +19,14 @@ template <class F>
 void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&& f) {
     if (x.empty()) return;
     const double h = 2.0 * *std::max_element(r.begin(), r.end()) * kTouch;
-    auto key = [&](long i, long j, long k) { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
+    auto key = [&](long i, long j, long k) {
+        return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791);
+    };
     std::unordered_multimap<long, std::uint32_t> cells;
     cells.reserve(x.size());
     auto cell = [&](const Vec3& p, int c) { return long(std::floor(p[c] / h)); };
-    for (std::uint32_t i = 0; i < x.size(); ++i) cells.emplace(key(cell(x[i], 0), cell(x[i], 1), cell(x[i], 2)), i);
+    for (std::uint32_t i = 0; i < x.size(); ++i)
+        cells.emplace(key(cell(x[i], 0), cell(x[i], 1), cell(x[i], 2)), i);
     for (std::uint32_t i = 0; i < x.size(); ++i) {
         const long ci = cell(x[i], 0), cj = cell(x[i], 1), ck = cell(x[i], 2);
         for (long a = -1; a <= 1; ++a)
@@ -48,8 +51,8 @@ double lensVolume(double a, double b, double d) {
     const double small = std::min(a, b);
     if (d <= std::abs(a - b)) return 4.0 / 3.0 * std::numbers::pi * small * small * small;
     const double t = a + b - d;
-    return std::numbers::pi * t * t * (d * d + 2 * d * b - 3 * b * b + 2 * d * a + 6 * a * b - 3 * a * a) /
-           (12.0 * d);
+    return std::numbers::pi * t * t *
+           (d * d + 2 * d * b - 3 * b * b + 2 * d * a + 6 * a * b - 3 * a * a) / (12.0 * d);
 }
 
 double sphereInBallVolume(double r, double s, double R) {
@@ -59,7 +62,8 @@ double sphereInBallVolume(double r, double s, double R) {
     return lensVolume(r, R, s);
 }
 
-std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x, const std::vector<double>& r) {
+std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x,
+                                          const std::vector<double>& r) {
     std::vector<std::uint32_t> parent(x.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto find = [&](std::uint32_t i) {
@@ -82,7 +86,8 @@ std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x, const std:
 double unionVolume(const std::vector<Vec3>& x, const std::vector<double>& r) {
     double v = 0.0;
     for (double ri : r) v += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
-    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) { v -= lensVolume(r[i], r[j], d); });
+    forEachContact(
+        x, r, [&](std::uint32_t i, std::uint32_t j, double d) { v -= lensVolume(r[i], r[j], d); });
     return v;
 }
 
@@ -142,7 +147,8 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
         for (const auto& [p, lens] : lenses)
             if (norm(p - m.centreOfMass) < m.equivalentRadius) lensInside += lens;
         m.packingDensityEquivalentSphere =
-            (inside - lensInside) / (4.0 / 3.0 * std::numbers::pi * std::pow(m.equivalentRadius, 3));
+            (inside - lensInside) /
+            (4.0 / 3.0 * std::numbers::pi * std::pow(m.equivalentRadius, 3));
     }
     return m;
 }
@@ -159,7 +165,8 @@ std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vect
     for (int k = 0; k < n; ++k) {
         bins[k].inner = k * width;
         bins[k].outer = (k + 1) * width;
-        const double shell = 4.0 / 3.0 * std::numbers::pi * (std::pow(bins[k].outer, 3) - std::pow(bins[k].inner, 3));
+        const double shell = 4.0 / 3.0 * std::numbers::pi *
+                             (std::pow(bins[k].outer, 3) - std::pow(bins[k].inner, 3));
         bins[k].solidFraction = (inBall[k + 1] - inBall[k]) / shell;
     }
     return bins;

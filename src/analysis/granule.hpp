@@ -30,11 +30,12 @@ struct GranuleMeasures {
     double solidVolume = 0;    // m^3, union of the granule's spheres
     double hullVolume = 0;     // m^3, convex hull of the granule's spheres
     double packingDensityHull = 0;
-    double equivalentRadius = 0;           // radius of the sphere with the hull's volume
-    double packingDensityEquivalentSphere = 0; // solid inside that sphere (about the centre of mass) / its volume
-    double outerRadius = 0;       // max |x - com| + r
-    double radiusOfGyration = 0;  // of the centres
-    double meanCoordination = 0;  // contacts per particle in the granule
+    double equivalentRadius = 0; // radius of the sphere with the hull's volume
+    double packingDensityEquivalentSphere =
+        0;                       // solid inside that sphere (about the centre of mass) / its volume
+    double outerRadius = 0;      // max |x - com| + r
+    double radiusOfGyration = 0; // of the centres
+    double meanCoordination = 0; // contacts per particle in the granule
     Vec3 centreOfMass;
 };
 

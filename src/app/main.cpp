@@ -1,6 +1,8 @@
 // granula: the command line. Each subcommand is a thin layer over the library.
+#include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
 #include "core/error.hpp"
+#include "io/vtu_reader.hpp"
 #include "validation/validation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -11,6 +13,29 @@
 #include <fstream>
 
 using namespace granula;
+
+// Measures the granule of a snapshot (the run's last one by default) into the run directory.
+static int analyzeRun(const std::filesystem::path& dir, std::filesystem::path snapshot) {
+    if (snapshot.empty()) {
+        for (const auto& e : std::filesystem::directory_iterator(dir / "vtk"))
+            if (e.path().extension() == ".vtu" &&
+                e.path().filename().string().rfind("particles_", 0) == 0 &&
+                (snapshot.empty() || e.path().filename() > snapshot.filename()))
+                snapshot = e.path();
+        if (snapshot.empty())
+            throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
+    }
+    const auto s = readParticlesVtu(snapshot);
+    const auto m = writeGranuleReport(dir, s.position, s.radius, RunFacts{});
+    fmt::print("{}: {} particles, granule of {} ({} strays)\n", snapshot.string(), m.particles,
+               m.granule, m.strays);
+    fmt::print("packing density {:.4f} in the hull, {:.4f} in the sphere of the hull's volume; "
+               "outer radius {:.4g} m, radius of gyration {:.4g} m, mean coordination {:.3f}\n",
+               m.packingDensityHull, m.packingDensityEquivalentSphere, m.outerRadius,
+               m.radiusOfGyration, m.meanCoordination);
+    fmt::print("wrote granule.json, radial_profile.csv, cross_section.png in {}\n", dir.string());
+    return 0;
+}
 
 static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
     return std::filesystem::path("runs") / caseFile.stem();
@@ -44,6 +69,15 @@ int main(int argc, char** argv) {
     validate->add_option("-o,--output", outDir, "output directory (default: runs/validate_NAME)");
     validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
 
+    auto* analyze = app.add_subcommand("analyze", "measure the granule of a run's snapshot");
+    std::string runDir, snapshot;
+    analyze->add_option("RUN_DIR", runDir, "a run's output directory")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    analyze
+        ->add_option("--snapshot", snapshot, "a particle .vtu (default: the run's last snapshot)")
+        ->check(CLI::ExistingFile);
+
     CLI11_PARSE(app, argc, argv);
     if (threads > 0) omp_set_num_threads(threads);
 
@@ -70,6 +104,7 @@ int main(int argc, char** argv) {
                        o.outputDir.string(), omp_get_max_threads());
             return type->run(c, o);
         }
+        if (*analyze) return analyzeRun(runDir, snapshot);
         if (*validate) {
             std::vector<const Validation*> todo;
             for (const auto& v : validations())

@@ -1,4 +1,5 @@
 // `simulation.type = "dem"`: particles only, as in the default cluster-collapse case.
+#include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
 #include "core/error.hpp"
 #include "io/history.hpp"
@@ -144,6 +145,11 @@ int runDemCase(const Case& c, const RunOptions& o) {
                "kinetic energy {:.3e} J, {} neighbour-list builds\n",
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
                dem.neighbors().builds());
+    const auto g = writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
+                                      RunFacts{dem.time(), wall, std::nullopt});
+    fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
+               "{:.4g} m\n",
+               g.granule, g.strays, g.packingDensityHull, g.outerRadius);
     fmt::print("output: {}\n", o.outputDir.string());
     return 0;
 }

@@ -23,6 +23,10 @@ for a in velocity radius coordination contact_force; do grep -q "Name=\"$a\"" "$
 import sys, xml.etree.ElementTree as ET
 for f in sys.argv[1:]: ET.parse(f)
 PY
+# Every run measures its granule; analyze does it again on any snapshot.
+for f in granule.json radial_profile.csv cross_section.csv; do test -s "$out/run/$f"; done
+grep -q '"packing_density_hull"' "$out/run/granule.json"
+"$granula" analyze "$out/run" --snapshot "$out/run/vtk/particles_00001.vtu" | grep -q "packing density"
 # The resolved case runs again as given.
 "$granula" info "$out/run/case.toml" > /dev/null
 echo "run_dem_case ok"

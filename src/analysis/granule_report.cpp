@@ -1,0 +1,67 @@
+#include "analysis/granule_report.hpp"
+
+#include "io/plot.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <numeric>
+
+namespace granula {
+
+GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::vector<Vec3>& x,
+                                   const std::vector<double>& r, const RunFacts& facts) {
+    std::filesystem::create_directories(dir);
+    const GranuleMeasures m = measureGranule(x, r);
+    const double rMean =
+        r.empty() ? 0.0 : std::accumulate(r.begin(), r.end(), 0.0) / double(r.size());
+    {
+        std::ofstream j(dir / "granule.json");
+        j << "{\n";
+        j << fmt::format("  \"packing_density_hull\": {:.6g},\n", m.packingDensityHull);
+        j << fmt::format("  \"packing_density_equivalent_sphere\": {:.6g},\n",
+                         m.packingDensityEquivalentSphere);
+        j << fmt::format("  \"solid_volume\": {:.6g},\n", m.solidVolume);
+        j << fmt::format("  \"hull_volume\": {:.6g},\n", m.hullVolume);
+        j << fmt::format("  \"equivalent_radius\": {:.6g},\n", m.equivalentRadius);
+        j << fmt::format("  \"outer_radius\": {:.6g},\n", m.outerRadius);
+        j << fmt::format("  \"radius_of_gyration\": {:.6g},\n", m.radiusOfGyration);
+        j << fmt::format("  \"mean_coordination\": {:.6g},\n", m.meanCoordination);
+        j << fmt::format("  \"particles\": {},\n", m.particles);
+        j << fmt::format("  \"granule_particles\": {},\n", m.granule);
+        j << fmt::format("  \"strays\": {},\n", m.strays);
+        j << fmt::format("  \"centre_of_mass\": [{:.6g}, {:.6g}, {:.6g}],\n", m.centreOfMass.x,
+                         m.centreOfMass.y, m.centreOfMass.z);
+        if (facts.liquidLeft) j << fmt::format("  \"liquid_left\": {:.6g},\n", *facts.liquidLeft);
+        j << fmt::format("  \"simulated_time\": {:.6g},\n", facts.simulatedTime);
+        j << fmt::format("  \"wall_time\": {:.6g}\n", facts.wallTime);
+        j << "}\n";
+    }
+    {
+        std::ofstream p(dir / "radial_profile.csv");
+        p << "r_inner,r_outer,solid_fraction\n";
+        const auto cluster = largestCluster(x, r);
+        std::vector<Vec3> gx;
+        std::vector<double> gr;
+        for (auto i : cluster) gx.push_back(x[i]), gr.push_back(r[i]);
+        for (const auto& b : radialProfile(gx, gr, m.centreOfMass, rMean, m.outerRadius + rMean))
+            p << fmt::format("{:.6g},{:.6g},{:.6g}\n", b.inner, b.outer, b.solidFraction);
+    }
+    {
+        // Slab |z - z_com| < 2 r (two diameters thick), coordinates relative to the centre.
+        std::ofstream c(dir / "cross_section.csv");
+        c << "x,y,z,radius\n";
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const Vec3 d = x[i] - m.centreOfMass;
+            if (std::abs(d.z) < 2.0 * rMean)
+                c << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g}\n", d.x, d.y, d.z, r[i]);
+        }
+    }
+    plot("plot_cross_section.py",
+         {(dir / "cross_section.csv").string(), (dir / "cross_section.png").string(),
+          fmt::format("packing density {:.3f} (hull), {} particles, {} strays",
+                      m.packingDensityHull, m.granule, m.strays)});
+    return m;
+}
+
+} // namespace granula
