@@ -1,4 +1,5 @@
 // `granula validate dem`: MODEL.md §1 against analytic and independent references.
+#include "io/plot.hpp"
 #include "particles/cohesion.hpp"
 #include "validation/dem_scenarios.hpp"
 #include "validation/validation.hpp"
@@ -77,8 +78,14 @@ std::vector<Check> validateDem(const ValidationOptions& o) {
     // Verlet is second order: the contact-time error falls ~4x per halving of dt.
     double errs[3];
     const int base = o.reduced ? 20 : 40;
-    for (int k = 0; k < 3; ++k)
-        errs[k] = std::abs(headOnCollision(elastic, r, v, base << k).contactTime / tc - 1.0);
+    std::ofstream conv(o.outputDir / "dem_convergence.csv"); // closed before the plot reads it
+    conv << "steps_per_contact,dt,contact_time_error,energy_error\n";
+    for (int k = 0; k < 3; ++k) {
+        const auto c = headOnCollision(elastic, r, v, base << k);
+        errs[k] = std::abs(c.contactTime / tc - 1.0);
+        conv << fmt::format("{},{:.6e},{:.6e},{:.6e}\n", base << k, c.dt, errs[k],
+                            std::abs(c.energyRatio - 1.0));
+    }
     const double order = std::log2(std::sqrt(errs[0] / errs[1] * errs[1] / errs[2]));
     csv << fmt::format("verlet_order,{:.4f},2,,\n", order);
     checks.push_back(makeCheck("Verlet convergence order - 2", order - 2.0, 0.3,
@@ -90,6 +97,15 @@ std::vector<Check> validateDem(const ValidationOptions& o) {
     damped.damping = tableTwoMaterial().damping;
     row("restitution with damping (rel.)", headOnCollision(damped, r, v, res).restitution,
         restitutionReference(damped, r, v), 5e-3);
+    // The whole curve e(v) for the figure: the sqrt(delta) damping makes e fall with speed.
+    {
+        std::ofstream rest(o.outputDir / "dem_restitution.csv");
+        rest << "impact_speed,restitution,reference\n";
+        for (double s : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0})
+            rest << fmt::format("{},{:.8f},{:.8f}\n", s,
+                                headOnCollision(damped, r, s, o.reduced ? 60 : 200).restitution,
+                                restitutionReference(damped, r, s));
+    }
 
     // 3. A cohesive pair settles at the force balance; without cohesion it separates.
     Material cohesive = tableTwoMaterial();
@@ -120,6 +136,10 @@ std::vector<Check> validateDem(const ValidationOptions& o) {
                                fmt::format("slip {:.3g} m, bound {:.3g} m", stick.slip, bound)));
     const auto slide = slidingOnWall(fr, r, fn, 1.5 * mu * fn, dur, dtFrac);
     row("slide: tangential force / (mu F_n)", slide.tangentialForce, mu * fn, 5e-3);
+    conv.close();
+    plot("plot_dem_validation.py", {(o.outputDir / "dem_convergence.csv").string(),
+                                    (o.outputDir / "dem_restitution.csv").string(),
+                                    (o.outputDir / "dem_validation.png").string()});
     return checks;
 }
 
