@@ -53,6 +53,8 @@ class Dem {
     long steps() const { return steps_; }
     double dt() const { return dt_; }
     void setDt(double dt) { dt_ = dt; }
+    // Restart: set the clock of a state read back from a checkpoint.
+    void restoreClock(double time, long steps) { time_ = time, steps_ = steps; }
 
     Particles& particles() { return p_; }
     const Particles& particles() const { return p_; }
