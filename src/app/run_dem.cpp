@@ -27,10 +27,7 @@ void infoDemCase(const Case& c) {
     const Material m = readMaterial(c);
     const double r = c.real("particles.radius");
     const double R = 0.5 * c.real("insertion.diameter");
-    const std::size_t n = c.has("insertion.count") ? std::size_t(c.integer("insertion.count"))
-                          : c.has("insertion.solid_fraction")
-                              ? particleCountFor(R, r, c.real("insertion.solid_fraction"))
-                              : 0;
+    const std::size_t n = caseParticleCount(c);
     const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double tR = m.rayleighTime(r);
     const double dt = demTimeStep(c, m, r);
@@ -112,6 +109,12 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const long totalSteps = long(std::ceil(endTime / s.dt - 1e-9));
     long lastSteps = 0;
     double lastWall = 0.0;
+    // Where a central pull stops inside the run, the two phases are timed apart (the benchmark
+    // against LIGGGHTS times the phase after the pull).
+    const double pullEnd = dem.body.centralPullEnd;
+    const bool timePhases = dem.body.centralAcceleration != 0.0 && pullEnd < endTime;
+    long pullSteps = -1;
+    double pullWall = 0.0;
     while (dem.steps() < totalSteps) {
         const double tEnd = (dem.steps() + 1) * s.dt;
         const bool last = dem.steps() + 1 == totalSteps;
@@ -119,6 +122,8 @@ int runDemCase(const Case& c, const RunOptions& o) {
         const bool hist = tEnd >= nextHist * (1 - 1e-12) || out;
         if (hist) dem.recordNextForces();
         dem.step();
+        if (timePhases && pullSteps < 0 && dem.time() >= pullEnd * (1 - 1e-12))
+            pullSteps = dem.steps(), pullWall = progress.elapsed();
         if (hist) {
             record(out);
             while (nextHist <= dem.time() * (1 + 1e-12)) nextHist += histEvery;
@@ -140,6 +145,11 @@ int runDemCase(const Case& c, const RunOptions& o) {
     fmt::print("done: {} steps of {} particles in {} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",
                dem.steps(), n, formatDuration(wall), dem.steps() / wall,
                dem.steps() * double(n) / wall);
+    if (pullSteps > 0 && dem.steps() > pullSteps && wall > pullWall)
+        fmt::print("phases: pull {} steps {:.4g} particle-steps/s; after the pull {} steps in "
+                   "{:.3f} s, {:.4g} particle-steps/s\n",
+                   pullSteps, pullSteps * double(n) / pullWall, dem.steps() - pullSteps,
+                   wall - pullWall, (dem.steps() - pullSteps) * double(n) / (wall - pullWall));
     fmt::print("final state: {} contacts, mean coordination {:.3f}, max overlap {:.3f} r, "
                "kinetic energy {:.3e} J, {} neighbour-list builds\n",
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),

@@ -1,10 +1,13 @@
 #include "particles/dem_case.hpp"
 
 #include "particles/insertion.hpp"
+#include "particles/positions_file.hpp"
 
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <numbers>
 
 namespace granula {
@@ -33,6 +36,10 @@ void declareDemKeys(Schema& s) {
         .range(1, 1e8)
         .optional();
     s.integer("insertion.seed", "random seed of the insertion").range(0, 9.2e18).defaultsTo(1LL);
+    s.text("insertion.positions_file",
+           "LAMMPS data file with the particles (instead of random insertion), relative to the "
+           "case file")
+        .optional();
 
     s.vector("domain.min", "m", "lower corner of the box");
     s.vector("domain.max", "m", "upper corner of the box");
@@ -92,23 +99,18 @@ double demTimeStep(const Case& c, const Material& m, double radius) {
     return c.real("dem.rayleigh_fraction") * tR;
 }
 
-DemSetup buildDem(const Case& c) {
-    DemSetup s;
-    s.material = readMaterial(c);
-    s.radius = c.real("particles.radius");
-    s.rayleighTime = s.material.rayleighTime(s.radius);
-    s.dt = demTimeStep(c, s.material, s.radius);
+namespace {
 
-    const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
-    for (int k = 0; k < 3; ++k)
-        if (!(hi[k] > lo[k])) c.fail("domain.max", "must exceed domain.min in every component");
-    const Vec3 centre = c.vector("insertion.centre");
-    const double R = 0.5 * c.real("insertion.diameter");
-    for (int k = 0; k < 3; ++k)
-        if (centre[k] - R < lo[k] || centre[k] + R > hi[k])
-            c.fail("insertion.diameter", "the insertion sphere must lie inside the domain box");
-    if (2.0 * s.radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
+// A relative path is taken from the case file's folder, so a case and its data travel together.
+std::filesystem::path positionsFile(const Case& c) {
+    std::filesystem::path file = c.text("insertion.positions_file");
+    const std::filesystem::path caseFile = c.source();
+    if (file.is_relative() && std::filesystem::is_regular_file(caseFile))
+        file = caseFile.parent_path() / file;
+    return file;
+}
 
+Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double R) {
     const bool hasFraction = c.has("insertion.solid_fraction"), hasCount = c.has("insertion.count");
     if (hasFraction == hasCount)
         c.fail("insertion.solid_fraction", "give exactly one of insertion.solid_fraction and "
@@ -135,6 +137,102 @@ DemSetup buildDem(const Case& c) {
     Particles p;
     p.reserve(s.count);
     for (const auto& x : ins.centres) p.add(x, Vec3{}, s.radius, s.material.density);
+    return p;
+}
+
+// The particles of a peer code's data file: same radius and density as the case declares (the
+// engine's material and time step are derived from those), centres inside the box.
+Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Vec3& hi) {
+    const std::string key = "insertion.positions_file";
+    if (c.given("insertion.solid_fraction") || c.given("insertion.count"))
+        c.fail(key, "give either insertion.positions_file or insertion.solid_fraction / "
+                    "insertion.count, not both");
+    const std::filesystem::path file = positionsFile(c);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<FileParticle> rows;
+    try {
+        rows = readLammpsData(file);
+    } catch (const std::runtime_error& e) {
+        c.fail(key, e.what());
+    }
+    if (rows.empty()) c.fail(key, "the file holds no particles");
+    double volume = 0.0;
+    std::vector<Vec3> x(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const FileParticle& f = rows[i];
+        if (std::abs(f.radius - s.radius) > 1e-6 * s.radius)
+            c.fail(key, fmt::format("particle {} has radius {:.6g} m, the case declares "
+                                    "particles.radius = {:.6g} m",
+                                    i + 1, f.radius, s.radius));
+        if (std::abs(f.density - s.material.density) > 1e-6 * s.material.density)
+            c.fail(key, fmt::format("particle {} has density {:.6g} kg/m^3, the case declares "
+                                    "particles.density = {:.6g} kg/m^3",
+                                    i + 1, f.density, s.material.density));
+        for (int k = 0; k < 3; ++k)
+            if (!(f.position[k] > lo[k] && f.position[k] < hi[k]))
+                c.fail(key, fmt::format("particle {} lies outside the domain box", i + 1));
+        volume += 4.0 / 3.0 * std::numbers::pi * std::pow(f.radius, 3);
+        x[i] = f.position;
+    }
+    // The file's order is arbitrary (often the order of insertion): put neighbours close in
+    // memory, as random insertion does.
+    double extent = 0.0;
+    for (int k = 0; k < 3; ++k) extent = std::max(extent, hi[k] - lo[k]);
+    const auto order = spaceFillingOrder(x, lo, extent);
+    Particles p;
+    p.reserve(rows.size());
+    for (std::size_t k : order) {
+        p.add(rows[k].position, Vec3{}, s.radius, s.material.density);
+        p.id.back() = rows[k].id; // output then names particles as the file does
+    }
+    const double R = 0.5 * c.real("insertion.diameter");
+    s.achievedSolidFraction = volume / (4.0 / 3.0 * std::numbers::pi * R * R * R);
+    s.insertionSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return p;
+}
+
+} // namespace
+
+std::size_t caseParticleCount(const Case& c) {
+    const double r = c.real("particles.radius");
+    const double R = 0.5 * c.real("insertion.diameter");
+    if (c.has("insertion.positions_file")) {
+        try {
+            return readLammpsData(positionsFile(c)).size();
+        } catch (const std::runtime_error& e) {
+            c.fail("insertion.positions_file", e.what());
+        }
+    }
+    if (c.has("insertion.count")) return std::size_t(c.integer("insertion.count"));
+    if (c.has("insertion.solid_fraction"))
+        return particleCountFor(R, r, c.real("insertion.solid_fraction"));
+    return 0;
+}
+
+DemSetup buildDem(const Case& c) {
+    DemSetup s;
+    s.material = readMaterial(c);
+    s.radius = c.real("particles.radius");
+    s.rayleighTime = s.material.rayleighTime(s.radius);
+    s.dt = demTimeStep(c, s.material, s.radius);
+
+    const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
+    for (int k = 0; k < 3; ++k)
+        if (!(hi[k] > lo[k])) c.fail("domain.max", "must exceed domain.min in every component");
+    const Vec3 centre = c.vector("insertion.centre");
+    const double R = 0.5 * c.real("insertion.diameter");
+    for (int k = 0; k < 3; ++k)
+        if (centre[k] - R < lo[k] || centre[k] + R > hi[k])
+            c.fail("insertion.diameter", "the insertion sphere must lie inside the domain box");
+    if (2.0 * s.radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
+
+    Particles p;
+    if (c.has("insertion.positions_file"))
+        p = particlesFromFile(c, s, lo, hi);
+    else
+        p = insertParticles(c, s, centre, R);
+    s.count = p.size();
 
     std::vector<Wall> walls;
     if (c.boolean("domain.walls"))

@@ -25,6 +25,8 @@ struct DemSetup {
 // inserts the particles. Throws CaseError naming the key.
 DemSetup buildDem(const Case& c);
 Material readMaterial(const Case& c);
+// Particles the case will have: from the positions file, the count or the solid fraction.
+std::size_t caseParticleCount(const Case& c);
 double demTimeStep(const Case& c, const Material& m, double radius);
 
 } // namespace granula

@@ -23,6 +23,21 @@ static std::uint64_t spreadBits(std::uint64_t v) {
     return v;
 }
 
+std::vector<std::size_t> spaceFillingOrder(const std::vector<Vec3>& x, const Vec3& lo,
+                                           double extent) {
+    const std::size_t count = x.size();
+    std::vector<std::uint64_t> key(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        Vec3 u = (x[i] - lo) / extent;
+        auto q = [](double s) { return std::uint64_t(std::clamp(s, 0.0, 1.0) * 2097151.0); };
+        key[i] = spreadBits(q(u.x)) | spreadBits(q(u.y)) << 1 | spreadBits(q(u.z)) << 2;
+    }
+    std::vector<std::size_t> order(count);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return key[a] < key[b]; });
+    return order;
+}
+
 InsertionResult insertInSphere(const Vec3& centre, double R, double r, std::size_t count,
                                std::uint64_t seed) {
     const double Rc = R - r; // centres within Rc keep every sphere inside the container
@@ -88,15 +103,7 @@ InsertionResult insertInSphere(const Vec3& centre, double R, double r, std::size
     out.solidFraction = double(count) * r * r * r / (R * R * R);
 
     // Order along a Morton curve: contacts then mostly touch nearby memory.
-    std::vector<std::uint64_t> key(count);
-    for (std::size_t i = 0; i < count; ++i) {
-        Vec3 u = (out.centres[i] - lo) / (2.0 * Rc);
-        auto q = [](double s) { return std::uint64_t(std::clamp(s, 0.0, 1.0) * 2097151.0); };
-        key[i] = spreadBits(q(u.x)) | spreadBits(q(u.y)) << 1 | spreadBits(q(u.z)) << 2;
-    }
-    std::vector<std::size_t> order(count);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return key[a] < key[b]; });
+    const auto order = spaceFillingOrder(out.centres, lo, 2.0 * Rc);
     std::vector<Vec3> sorted(count);
     for (std::size_t i = 0; i < count; ++i) sorted[i] = out.centres[order[i]];
     out.centres.swap(sorted);

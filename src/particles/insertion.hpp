@@ -20,6 +20,11 @@ struct InsertionResult {
 InsertionResult insertInSphere(const Vec3& centre, double containerRadius, double r,
                                std::size_t count, std::uint64_t seed);
 
+// The permutation that orders points along a Morton curve over the cube [lo, lo + extent]^3
+// (points outside are clamped to its faces): order[k] is the index of the k-th point.
+std::vector<std::size_t> spaceFillingOrder(const std::vector<Vec3>& x, const Vec3& lo,
+                                           double extent);
+
 // Number of spheres of radius r that fill `solidFraction` of a sphere of radius R.
 std::size_t particleCountFor(double containerRadius, double r, double solidFraction);
 
