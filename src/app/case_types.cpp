@@ -21,6 +21,9 @@ void declareCommonKeys(Schema& s) {
     s.real("output.interval", "s", "time between VTK snapshots").positive();
     s.real("output.history_interval", "s", "time between rows of history.csv").positive();
     s.boolean("output.vtk", "write VTK snapshots").defaultsTo(true);
+    s.real("output.checkpoint_minutes", "min", "wall-clock minutes between checkpoints")
+        .positive()
+        .defaultsTo(10.0);
 }
 
 std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,

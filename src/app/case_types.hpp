@@ -13,6 +13,7 @@ struct RunOptions {
     std::filesystem::path outputDir;
     int threads = 0; // 0: OpenMP's default
     std::vector<std::string> overrides;
+    bool restart = false; // continue from outputDir/checkpoint.bin
 };
 
 struct CaseType {

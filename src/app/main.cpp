@@ -1,6 +1,7 @@
 // granula: the command line. Each subcommand is a thin layer over the library.
 #include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
+#include "app/sweep.hpp"
 #include "core/error.hpp"
 #include "io/vtu_reader.hpp"
 #include "validation/validation.hpp"
@@ -58,6 +59,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     run->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
 
+    bool restart = false;
+    run->add_flag("--restart", restart,
+                  "continue the run in the output directory from its checkpoint (CASE may be the "
+                  "directory's case.toml)");
+
     auto* info = app.add_subcommand("info", "print the resolved case and derived quantities");
     info->add_option("CASE", caseFile, "case file (TOML)")->required()->check(CLI::ExistingFile);
     info->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
@@ -78,7 +84,26 @@ int main(int argc, char** argv) {
         ->add_option("--snapshot", snapshot, "a particle .vtu (default: the run's last snapshot)")
         ->check(CLI::ExistingFile);
 
+    auto* sweep = app.add_subcommand("sweep", "run a parameter study");
+    std::string studyFile;
+    int jobs = 1;
+    bool emitSlurm = false, collect = false;
+    sweep->add_option("STUDY", studyFile, "study file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sweep->add_option("-o,--output", outDir, "output directory (default: runs/STUDY_NAME)");
+    sweep->add_option("-j,--jobs", jobs, "runs at once on this machine (threads are divided)")
+        ->check(CLI::Range(1, 256));
+    sweep->add_option("--threads", threads, "threads in all (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    std::string emit;
+    sweep->add_option("--emit", emit, "write a job script instead of running: slurm")
+        ->check(CLI::IsMember({"slurm"}));
+    sweep->add_flag("--collect", collect,
+                    "only gather finished runs into results.csv, figures, REPORT.md");
+
     CLI11_PARSE(app, argc, argv);
+    emitSlurm = emit == "slurm";
     if (threads > 0) omp_set_num_threads(threads);
 
     try {
@@ -92,9 +117,12 @@ int main(int argc, char** argv) {
                 return 0;
             }
             RunOptions o;
-            o.outputDir = outDir.empty() ? defaultOutput(caseFile) : std::filesystem::path(outDir);
+            o.outputDir = outDir.empty() ? (restart ? std::filesystem::path(caseFile).parent_path()
+                                                    : defaultOutput(caseFile))
+                                         : std::filesystem::path(outDir);
             o.threads = threads;
             o.overrides = overrides;
+            o.restart = restart;
             std::filesystem::create_directories(o.outputDir);
             {
                 std::ofstream resolved(o.outputDir / "case.toml");
@@ -105,6 +133,18 @@ int main(int argc, char** argv) {
             return type->run(c, o);
         }
         if (*analyze) return analyzeRun(runDir, snapshot);
+        if (*sweep) {
+            const Study st = readStudy(studyFile);
+            SweepOptions so;
+            so.outputDir = outDir.empty() ? std::filesystem::path("runs") /
+                                                std::filesystem::path(studyFile).stem()
+                                          : std::filesystem::path(outDir);
+            so.jobs = jobs;
+            so.threads = threads;
+            so.emitSlurm = emitSlurm;
+            so.collectOnly = collect;
+            return runSweep(st, so);
+        }
         if (*validate) {
             std::vector<const Validation*> todo;
             for (const auto& v : validations())

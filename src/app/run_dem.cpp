@@ -1,11 +1,14 @@
 // `simulation.type = "dem"`: particles only, as in the default cluster-collapse case.
 #include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/history.hpp"
 #include "io/particle_output.hpp"
 #include "io/progress.hpp"
 #include "particles/dem_case.hpp"
+#include "particles/dem_checkpoint.hpp"
 #include "particles/insertion.hpp"
 
 #include <fmt/format.h>
@@ -64,9 +67,30 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const bool vtk = c.boolean("output.vtk");
     std::filesystem::create_directories(o.outputDir);
     ParticleSnapshots snaps(o.outputDir);
-    HistoryCsv history(o.outputDir / "history.csv",
-                       {"time", "kinetic_energy", "elastic_energy", "contacts", "mean_coordination",
-                        "max_overlap_over_r"});
+    const std::vector<std::string> columns = {
+        "time",     "kinetic_energy",    "elastic_energy",
+        "contacts", "mean_coordination", "max_overlap_over_r"};
+    double nextOut = outEvery, nextHist = histEvery;
+    const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    if (o.restart) {
+        const CheckpointReader r(checkpointFile);
+        restoreDem(r, dem);
+        nextOut = r.value<double>("run.next_output");
+        nextHist = r.value<double>("run.next_history");
+        snaps.resume(dem.time());
+        fmt::print("restarted from {} at t = {:.6e} s, step {}\n", checkpointFile.string(),
+                   dem.time(), dem.steps());
+    }
+    HistoryCsv history = o.restart
+                             ? HistoryCsv::resume(o.outputDir / "history.csv", columns, dem.time())
+                             : HistoryCsv(o.outputDir / "history.csv", columns);
+    auto checkpoint = [&] {
+        CheckpointWriter w(checkpointFile);
+        saveDem(w, dem);
+        w.value("run.next_output", nextOut);
+        w.value("run.next_history", nextHist);
+        w.commit();
+    };
 
     // The state at the last record that passed the checks: written if the run blows up.
     std::vector<Vec3> goodX = dem.particles().position, goodV = dem.particles().velocity;
@@ -100,15 +124,18 @@ int runDemCase(const Case& c, const RunOptions& o) {
         if (snapshot && vtk) snaps.write(dem, d);
     };
 
-    // Record the initial state.
-    dem.recordNextForces();
-    dem.computeForces();
-    record(true);
+    if (!o.restart) { // record the initial state
+        dem.recordNextForces();
+        dem.computeForces();
+        record(true);
+    }
 
     Progress progress(endTime);
-    double nextOut = outEvery, nextHist = histEvery;
+    const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
+    double lastCheckpoint = 0.0;
+    installStopHandler();
     const long totalSteps = long(std::ceil(endTime / s.dt - 1e-9));
-    long lastSteps = 0;
+    long lastSteps = dem.steps();
     double lastWall = 0.0;
     // Where a central pull stops inside the run, the two phases are timed apart (the benchmark
     // against LIGGGHTS times the phase after the pull).
@@ -138,9 +165,18 @@ int runDemCase(const Case& c, const RunOptions& o) {
                                 last);
             }
             lastSteps = dem.steps(), lastWall = wall;
+            if (wall - lastCheckpoint > checkpointEvery) checkpoint(), lastCheckpoint = wall;
+        }
+        if (stopRequested()) {
+            checkpoint();
+            progress.finish();
+            fmt::print("stopped at t = {:.6e} s; continue with: granula run {} --restart\n",
+                       dem.time(), (o.outputDir / "case.toml").string());
+            return 130;
         }
     }
     progress.finish();
+    checkpoint();
     const double wall = progress.elapsed();
     const auto& d = dem.diagnostics();
     fmt::print("done: {} steps of {} particles in {} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",

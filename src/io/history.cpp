@@ -13,6 +13,29 @@ HistoryCsv::HistoryCsv(const std::filesystem::path& file, const std::vector<std:
     out_ << "\n";
 }
 
+HistoryCsv::HistoryCsv(const std::filesystem::path& file, std::size_t columns,
+                       const std::string& kept)
+    : out_(file), columns_(columns) {
+    if (!out_) throw std::runtime_error("cannot write " + file.string());
+    out_ << kept;
+    out_.flush();
+}
+
+HistoryCsv HistoryCsv::resume(const std::filesystem::path& file,
+                              const std::vector<std::string>& columns, double time) {
+    std::ifstream in(file);
+    std::string line, kept;
+    bool header = true;
+    while (std::getline(in, line)) {
+        if (header ||
+            std::stod(line.substr(0, line.find(','))) <= time * (1 + 1e-9)) // written to 10 digits
+            kept += line + "\n";
+        header = false;
+    }
+    if (kept.empty()) return HistoryCsv(file, columns);
+    return HistoryCsv(file, columns.size(), kept);
+}
+
 void HistoryCsv::row(const std::vector<double>& values) {
     if (values.size() != columns_) throw std::logic_error("history row of the wrong width");
     for (std::size_t i = 0; i < values.size(); ++i)

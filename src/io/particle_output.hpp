@@ -13,6 +13,7 @@ class ParticleSnapshots {
     explicit ParticleSnapshots(const std::filesystem::path& dir);
     // `d` must hold diagnostics of the current state (Dem::recordNextForces before the step).
     void write(const Dem& dem, const ContactDiagnostics& d);
+    void resume(double time) { count_ = int(series_.resume(time)); }
     void writeFile(const std::filesystem::path& file, const Dem& dem,
                    const ContactDiagnostics& d) const;
 

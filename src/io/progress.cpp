@@ -7,9 +7,9 @@
 
 namespace granula {
 
-Progress::Progress(double endTime)
-    : endTime_(endTime), tty_(isatty(fileno(stdout))), start_(std::chrono::steady_clock::now()),
-      last_(start_), interval_(tty_ ? 0.25 : 10.0) {}
+Progress::Progress(double endTime, std::string countLabel)
+    : endTime_(endTime), countLabel_(std::move(countLabel)), tty_(isatty(fileno(stdout))),
+      start_(std::chrono::steady_clock::now()), last_(start_), interval_(tty_ ? 0.25 : 10.0) {}
 
 double Progress::elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -30,8 +30,11 @@ void Progress::update(double time, const std::string& fields, bool force) {
     const double el = elapsed();
     const double frac = endTime_ > 0 ? time / endTime_ : 0.0;
     const double eta = frac > 0 ? el * (1.0 - frac) / frac : -1;
-    std::string line = fmt::format("t = {:.4e} s  {:5.1f} %  {}  elapsed {}  ETA {}", time,
-                                   100.0 * frac, fields, formatDuration(el), formatDuration(eta));
+    const std::string where = countLabel_.empty()
+                                  ? fmt::format("t = {:.4e} s", time)
+                                  : fmt::format("{} {:.0f}/{:.0f}", countLabel_, time, endTime_);
+    std::string line = fmt::format("{}  {:5.1f} %  {}  elapsed {}  ETA {}", where, 100.0 * frac,
+                                   fields, formatDuration(el), formatDuration(eta));
     if (tty_)
         fmt::print("\r{:<110}", line);
     else

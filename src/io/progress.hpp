@@ -8,7 +8,8 @@ namespace granula {
 
 class Progress {
   public:
-    explicit Progress(double endTime);
+    // `countLabel` empty: progress in simulated time; otherwise a count ("runs 3/20").
+    explicit Progress(double endTime, std::string countLabel = "");
     // `fields` is extra text (e.g. "steps/s 1.2e5"); printed at most every `interval` s.
     void update(double time, const std::string& fields, bool force = false);
     void finish();
@@ -16,6 +17,7 @@ class Progress {
 
   private:
     double endTime_;
+    std::string countLabel_;
     bool tty_;
     std::chrono::steady_clock::time_point start_, last_;
     double interval_;

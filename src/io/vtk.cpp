@@ -91,6 +91,20 @@ void writeGridVti(const std::filesystem::path& file, const Grid& g, const CellDa
     o << "</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
 }
 
+std::size_t PvdSeries::resume(double time) {
+    entries_.clear();
+    std::ifstream in(file_);
+    std::string line;
+    while (std::getline(in, line)) {
+        const auto t = line.find("timestep=\""), f = line.find("file=\"");
+        if (t == std::string::npos || f == std::string::npos) continue;
+        const double ts = std::stod(line.substr(t + 10));
+        const std::string name = line.substr(f + 6, line.find('"', f + 6) - f - 6);
+        if (ts <= time * (1 + 1e-8)) entries_.emplace_back(ts, name); // written to 9 digits
+    }
+    return entries_.size();
+}
+
 void PvdSeries::add(double time, const std::string& relativeFile) {
     entries_.emplace_back(time, relativeFile);
     auto o = openOrThrow(file_);

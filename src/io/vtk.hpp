@@ -31,6 +31,8 @@ class PvdSeries {
   public:
     explicit PvdSeries(std::filesystem::path file) : file_(std::move(file)) {}
     void add(double time, const std::string& relativeFile);
+    // Reload the entries of an existing series up to `time` (restart); returns their number.
+    std::size_t resume(double time);
 
   private:
     std::filesystem::path file_;

@@ -1,0 +1,71 @@
+#!/usr/bin/python3
+"""Figures of a parameter study: a granule figure versus one axis (log scale), one line per
+value of another axis (the paper's figure 7), and a montage of the runs' cross-sections, rows
+the line axis, columns the x axis (the paper's figure 6).
+usage: plot_study.py RESULTS_CSV STUDY_DIR X X_REF X_LABEL LINES LINES_REF LINES_LABEL Y"""
+import os
+import sys
+
+from plot_common import plt, read_csv
+
+csv, study, x, xref, xlabel, lines, lref, llabel, y = sys.argv[1:10]
+xref, lref = float(xref), float(lref)
+r = read_csv(csv)
+done = [i for i, s in enumerate(r["status"]) if s == "done" and r.get(y, [""] * 999)[i] != ""]
+xs = sorted({float(r[x][i]) for i in range(len(r["run"]))})
+ls = sorted({float(r[lines][i]) for i in range(len(r["run"]))}) if lines else [None]
+
+fig, ax = plt.subplots(figsize=(4.5, 3.4))
+for lv in ls:
+    pts = sorted((float(r[x][i]) / xref, float(r[y][i])) for i in done if lv is None or float(r[lines][i]) == lv)
+    if pts:
+        label = None if lv is None else f"{llabel} = {lv / lref:g}"
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
+ax.set_xscale("log")
+ax.set_xlabel(xlabel)
+ax.set_ylabel(y.replace("_", " "))
+if lines:
+    ax.legend(fontsize=7)
+fig.tight_layout()
+fig.savefig(os.path.join(study, "packing_density.png"))
+
+# Montage of the cross-sections, drawn from each run's cross_section.csv on one common scale.
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+fig, axes = plt.subplots(len(ls), len(xs), figsize=(1.7 * len(xs) + 0.6, 1.7 * len(ls) + 0.5), squeeze=False)
+lim = 50.0
+sections = {}
+for i in range(len(r["run"])):
+    f = os.path.join(study, r["run"][i], "cross_section.csv")
+    if os.path.exists(f):
+        sections[i] = read_csv(f)
+        lim = max([lim] + [abs(v) * 1e6 + 15 for v in sections[i].get("x", []) + sections[i].get("y", [])])
+for a in axes.flat:
+    a.set_xticks([])
+    a.set_yticks([])
+    a.set_aspect("equal")
+    a.grid(False)
+for i in range(len(r["run"])):
+    col = xs.index(float(r[x][i]))
+    row = ls.index(float(r[lines][i])) if lines else 0
+    a = axes[row][col]
+    a.set_xlim(-lim, lim)
+    a.set_ylim(-lim, lim)
+    if i in sections:
+        c = sections[i]
+        a.add_collection(PatchCollection([Circle((px * 1e6, py * 1e6), pr * 1e6) for px, py, pr in
+                                          zip(c.get("x", []), c.get("y", []), c.get("radius", []))],
+                                         facecolor="0.35", edgecolor="k", linewidth=0.1))
+        if i in done:
+            a.text(0.03, 0.03, f"{float(r[y][i]):.3f}", fontsize=6, transform=a.transAxes)
+    else:
+        a.text(0.5, 0.5, "missing", ha="center", va="center", fontsize=7, transform=a.transAxes)
+    if row == 0:
+        a.set_title(f"{xlabel} = {float(r[x][i]) / xref:g}", fontsize=7)
+    if col == 0 and lines:
+        a.set_ylabel(f"{llabel} = {float(r[lines][i]) / lref:g}", fontsize=7)
+fig.suptitle(f"cross-sections (slab of two diameters through the centre of mass); number: {y.replace('_', ' ')}",
+             fontsize=7)
+fig.tight_layout()
+fig.savefig(os.path.join(study, "cross_sections.png"))

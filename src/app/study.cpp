@@ -1,0 +1,185 @@
+#include "app/study.hpp"
+
+#include "app/case_types.hpp"
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+
+namespace granula {
+
+std::vector<std::string> StudyRun::overrides() const {
+    std::vector<std::string> o;
+    for (const auto& [k, v] : values) o.push_back(k + "=" + v);
+    return o;
+}
+
+namespace {
+
+std::string tomlText(const toml::node& n) {
+    std::ostringstream s;
+    n.visit([&](const auto& v) { s << v; });
+    return s.str();
+}
+
+// A short, filesystem-safe name for one value: the last part of the key and the value.
+std::string dirPart(const std::string& key, const std::string& value) {
+    std::string leaf = key.substr(key.rfind('.') + 1);
+    std::string v;
+    for (char c : value)
+        v += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+')
+                 ? c
+                 : '_';
+    return leaf + "-" + v;
+}
+
+std::string where(const toml::node& n, const std::filesystem::path& file) {
+    return fmt::format("{}:{}", file.string(), n.source().begin.line);
+}
+
+} // namespace
+
+Study readStudy(const std::filesystem::path& file) {
+    Study st;
+    st.file = file;
+    toml::table t;
+    try {
+        t = toml::parse_file(file.string());
+    } catch (const toml::parse_error& e) {
+        throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
+                                        e.source().begin.line, e.description()));
+    } catch (const std::exception&) {
+        throw CaseError("", fmt::format("cannot read study file '{}'", file.string()));
+    }
+    for (const auto& [k, v] : t) {
+        const std::string key(k.str());
+        if (key != "study" && key != "axes" && key != "rows" && key != "plot")
+            throw CaseError(key, fmt::format("{}: unknown table '{}'; a study has [study], [axes] "
+                                             "or [[rows]], and [plot]",
+                                             where(v, file), key));
+    }
+    const auto* study = t["study"].as_table();
+    if (!study) throw CaseError("study", fmt::format("{}: missing table [study]", file.string()));
+    for (const auto& [k, v] : *study)
+        if (k.str() != "base" && k.str() != "title")
+            throw CaseError(
+                "study." + std::string(k.str()),
+                fmt::format("{}: unknown key 'study.{}'; valid: study.base, study.title",
+                            where(v, file), k.str()));
+    auto base = (*study)["base"].value<std::string>();
+    if (!base)
+        throw CaseError(
+            "study.base",
+            fmt::format(
+                "{}: missing required key 'study.base' (the base case file, relative to the study)",
+                file.string()));
+    st.baseCase = file.parent_path() / *base;
+    if (!std::filesystem::exists(st.baseCase))
+        throw CaseError("study.base", fmt::format("{}: study.base = \"{}\": no such file {}",
+                                                  file.string(), *base, st.baseCase.string()));
+    st.title = (*study)["title"].value_or(file.stem().string());
+
+    const auto* axes = t["axes"].as_table();
+    const auto* rows = t["rows"].as_array();
+    if (!!axes == !!rows)
+        throw CaseError("axes",
+                        fmt::format("{}: give either [axes] (a grid) or [[rows]] (explicit runs)",
+                                    file.string()));
+    if (axes) {
+        std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+        for (const auto& [k, v] : *axes) {
+            const std::string key(k.str());
+            const auto* list = v.as_array();
+            if (!list)
+                throw CaseError(key, fmt::format("{}: axis '{}' must be a list of values",
+                                                 where(v, file), key));
+            if (list->empty())
+                throw CaseError(key,
+                                fmt::format("{}: axis '{}' is an empty list", where(v, file), key));
+            std::vector<std::string> values;
+            for (const auto& e : *list) values.push_back(tomlText(e));
+            grid.emplace_back(key, values);
+            st.keys.push_back(key);
+        }
+        if (grid.empty())
+            throw CaseError("axes", fmt::format("{}: [axes] names no key", file.string()));
+        std::vector<std::size_t> at(grid.size(), 0);
+        for (;;) {
+            StudyRun run;
+            for (std::size_t a = 0; a < grid.size(); ++a) {
+                run.values.emplace_back(grid[a].first, grid[a].second[at[a]]);
+                run.name +=
+                    (run.name.empty() ? "" : "__") + dirPart(grid[a].first, grid[a].second[at[a]]);
+            }
+            st.runs.push_back(run);
+            std::size_t a = grid.size();
+            while (a > 0 && ++at[a - 1] == grid[a - 1].second.size()) at[--a] = 0;
+            if (a == 0) break;
+        }
+    } else {
+        for (std::size_t i = 0; i < rows->size(); ++i) {
+            const auto* row = rows->get(i)->as_table();
+            if (!row || row->empty())
+                throw CaseError("rows", fmt::format("{}: rows[{}] is empty", file.string(), i));
+            StudyRun run;
+            for (const auto& [k, v] : *row) {
+                const std::string key(k.str());
+                run.values.emplace_back(key, tomlText(v));
+                run.name += (run.name.empty() ? "" : "__") + dirPart(key, tomlText(v));
+                if (std::find(st.keys.begin(), st.keys.end(), key) == st.keys.end())
+                    st.keys.push_back(key);
+            }
+            st.runs.push_back(run);
+        }
+    }
+    if (const auto* plot = t["plot"].as_table()) {
+        st.hasPlot = true;
+        for (const auto& [k, v] : *plot) {
+            const std::string key(k.str());
+            if (key == "x")
+                st.plot.x = v.value_or(std::string());
+            else if (key == "x_reference")
+                st.plot.xReference = v.value_or(1.0);
+            else if (key == "x_label")
+                st.plot.xLabel = v.value_or(std::string());
+            else if (key == "lines")
+                st.plot.lines = v.value_or(std::string());
+            else if (key == "lines_reference")
+                st.plot.linesReference = v.value_or(1.0);
+            else if (key == "lines_label")
+                st.plot.linesLabel = v.value_or(std::string());
+            else if (key == "y")
+                st.plot.y = v.value_or(std::string());
+            else
+                throw CaseError("plot." + key,
+                                fmt::format("{}: unknown key 'plot.{}'; valid: x, x_reference, "
+                                            "x_label, lines, lines_reference, lines_label, y",
+                                            where(v, file), key));
+        }
+        for (const auto& [name, key] :
+             {std::pair{"plot.x", st.plot.x}, std::pair{"plot.lines", st.plot.lines}})
+            if (!key.empty() && std::find(st.keys.begin(), st.keys.end(), key) == st.keys.end())
+                throw CaseError(name, fmt::format("{}: {} = \"{}\" is not one of the study's axes",
+                                                  file.string(), name, key));
+        if (st.plot.x.empty())
+            throw CaseError("plot.x",
+                            fmt::format("{}: [plot] needs x, one of the axes", file.string()));
+    }
+    // Check every run against the base case's schema before anything runs.
+    for (const auto& run : st.runs) {
+        Schema schema;
+        try {
+            readCaseFile(st.baseCase, run.overrides(), schema);
+        } catch (const CaseError& e) {
+            throw CaseError(e.key(),
+                            fmt::format("study {}, run {}: {}", file.string(), run.name, e.what()));
+        }
+    }
+    return st;
+}
+
+} // namespace granula

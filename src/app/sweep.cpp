@@ -1,0 +1,244 @@
+#include "app/sweep.hpp"
+
+#include "io/plot.hpp"
+#include "io/progress.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace granula {
+
+namespace {
+
+std::filesystem::path selfExecutable() {
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return "granula";
+    buf[n] = 0;
+    return buf;
+}
+
+std::string shellQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::vector<std::string> runArguments(const Study& st, const StudyRun& run,
+                                      const std::filesystem::path& dir, int threads) {
+    std::vector<std::string> a = {"run",        st.baseCase.string(), "-o",
+                                  dir.string(), "--threads",          std::to_string(threads)};
+    if (std::filesystem::exists(dir / "checkpoint.bin")) a.push_back("--restart");
+    for (const auto& s : run.overrides()) a.push_back("--set"), a.push_back(s);
+    return a;
+}
+
+pid_t spawn(const std::filesystem::path& exe, const std::vector<std::string>& args,
+            const std::filesystem::path& log) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+        std::vector<char*> argv;
+        std::string e = exe.string();
+        argv.push_back(e.data());
+        std::vector<std::string> copy = args;
+        for (auto& s : copy) argv.push_back(s.data());
+        argv.push_back(nullptr);
+        execv(e.c_str(), argv.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+// granule.json is flat: "key": number lines.
+std::map<std::string, std::string> readFlatJson(const std::filesystem::path& file) {
+    std::map<std::string, std::string> m;
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line)) {
+        const auto q1 = line.find('"'), q2 = line.find('"', q1 + 1), colon = line.find(':', q2);
+        if (q1 == std::string::npos || q2 == std::string::npos || colon == std::string::npos)
+            continue;
+        std::string v = line.substr(colon + 1);
+        while (!v.empty() && (v.back() == ',' || v.back() == ' ')) v.pop_back();
+        while (!v.empty() && v.front() == ' ') v.erase(v.begin());
+        if (v.empty() || v.front() == '[') continue; // vectors are left out of the table
+        m[line.substr(q1 + 1, q2 - q1 - 1)] = v;
+    }
+    return m;
+}
+
+} // namespace
+
+bool runFinished(const std::filesystem::path& runDir) {
+    return std::filesystem::exists(runDir / "granule.json");
+}
+
+std::string slurmScript(const Study& st, const std::filesystem::path& dir,
+                        const std::filesystem::path& granula) {
+    std::ostringstream s;
+    const auto absDir = std::filesystem::absolute(dir);
+    s << "#!/bin/bash\n"
+      << "# granula sweep of " << st.file.string() << ": " << st.runs.size()
+      << " runs, one array task each.\n"
+      << "# Submit with: sbatch " << (absDir / "sweep.slurm").string() << "\n"
+      << "# then gather the results with: granula sweep " << st.file.string() << " -o "
+      << dir.string() << " --collect\n"
+      << "#SBATCH --job-name=granula-" << st.file.stem().string() << "\n"
+      << "#SBATCH --array=0-" << st.runs.size() - 1 << "\n"
+      << "#SBATCH --cpus-per-task=2\n"
+      << "#SBATCH --output=" << (absDir / "slurm-%A_%a.log").string() << "\n"
+      << "set -euo pipefail\n"
+      << "GRANULA=${GRANULA:-" << shellQuote(std::filesystem::absolute(granula).string()) << "}\n"
+      << "case \"$SLURM_ARRAY_TASK_ID\" in\n";
+    for (std::size_t i = 0; i < st.runs.size(); ++i) {
+        s << "  " << i << ") run=" << shellQuote(st.runs[i].name) << "; sets=(";
+        for (const auto& o : st.runs[i].overrides()) s << " --set " << shellQuote(o);
+        s << " ) ;;\n";
+    }
+    s << "  *) echo \"no run for task $SLURM_ARRAY_TASK_ID\" >&2; exit 1 ;;\nesac\n"
+      << "dir=" << shellQuote(absDir.string()) << "/$run\n"
+      << "[ -f \"$dir/granule.json\" ] && { echo \"$run finished already\"; exit 0; }\n"
+      << "restart=(); [ -f \"$dir/checkpoint.bin\" ] && restart=(--restart)\n"
+      << "exec \"$GRANULA\" run " << shellQuote(std::filesystem::absolute(st.baseCase).string())
+      << " -o \"$dir\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" \"${restart[@]}\" \"${sets[@]}\"\n";
+    return s.str();
+}
+
+int collectStudy(const Study& st, const std::filesystem::path& dir) {
+    std::vector<std::map<std::string, std::string>> results(st.runs.size());
+    std::set<std::string> figures;
+    std::size_t done = 0;
+    for (std::size_t i = 0; i < st.runs.size(); ++i) {
+        const auto rd = dir / st.runs[i].name;
+        if (!runFinished(rd)) continue;
+        results[i] = readFlatJson(rd / "granule.json");
+        for (const auto& [k, v] : results[i]) figures.insert(k);
+        ++done;
+    }
+    {
+        std::ofstream csv(dir / "results.csv");
+        csv << "run,status";
+        for (const auto& k : st.keys) csv << "," << k;
+        for (const auto& f : figures) csv << "," << f;
+        csv << "\n";
+        for (std::size_t i = 0; i < st.runs.size(); ++i) {
+            csv << st.runs[i].name << "," << (results[i].empty() ? "missing" : "done");
+            for (const auto& k : st.keys) {
+                std::string v;
+                for (const auto& [rk, rv] : st.runs[i].values)
+                    if (rk == k) v = rv;
+                if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
+                csv << "," << v;
+            }
+            for (const auto& f : figures) {
+                auto it = results[i].find(f);
+                csv << "," << (it == results[i].end() ? "" : it->second);
+            }
+            csv << "\n";
+        }
+    }
+    bool figs = false;
+    if (st.hasPlot && done > 0) {
+        const auto& p = st.plot;
+        figs = plot("plot_study.py",
+                    {(dir / "results.csv").string(), dir.string(), p.x,
+                     fmt::format("{:.10g}", p.xReference), p.xLabel.empty() ? p.x : p.xLabel,
+                     p.lines, fmt::format("{:.10g}", p.linesReference),
+                     p.linesLabel.empty() ? p.lines : p.linesLabel, p.y});
+    }
+    std::ofstream md(dir / "REPORT.md");
+    md << "# " << st.title << "\n\n"
+       << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished.\n\n", st.file.string(),
+                      st.baseCase.string(), st.runs.size(), done);
+    if (figs) {
+        md << "![" << st.plot.y << " versus " << st.plot.x << "](packing_density.png)\n\n"
+           << "![cross-sections](cross_sections.png)\n\n";
+    }
+    md << "| run |";
+    for (const auto& k : st.keys) md << " " << k << " |";
+    md << " packing density (hull) | packing density (sphere) | coordination | strays |\n|---|";
+    for (std::size_t k = 0; k < st.keys.size() + 4; ++k) md << "---|";
+    md << "\n";
+    for (std::size_t i = 0; i < st.runs.size(); ++i) {
+        md << "| [" << st.runs[i].name << "](" << st.runs[i].name << "/) |";
+        for (const auto& [k, v] : st.runs[i].values) md << " " << v << " |";
+        auto get = [&](const char* f) {
+            auto it = results[i].find(f);
+            return it == results[i].end() ? std::string("—") : it->second;
+        };
+        md << " " << get("packing_density_hull") << " | "
+           << get("packing_density_equivalent_sphere") << " | " << get("mean_coordination") << " | "
+           << get("strays") << " |\n";
+    }
+    fmt::print("collected {} of {} runs into {}\n", done, st.runs.size(),
+               (dir / "results.csv").string());
+    return done == st.runs.size() ? 0 : 1;
+}
+
+int runSweep(const Study& st, const SweepOptions& o) {
+    std::filesystem::create_directories(o.outputDir);
+    const auto exe = selfExecutable();
+    if (o.emitSlurm) {
+        const auto script = slurmScript(st, o.outputDir, exe);
+        std::ofstream(o.outputDir / "sweep.slurm") << script;
+        fmt::print("wrote {} ({} array tasks); submit it with sbatch, then run --collect\n",
+                   (o.outputDir / "sweep.slurm").string(), st.runs.size());
+        return 0;
+    }
+    if (o.collectOnly) return collectStudy(st, o.outputDir);
+
+    const int cores =
+        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = std::max(1, std::min(o.jobs, int(st.runs.size())));
+    const int threads = std::max(1, cores / jobs);
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < st.runs.size(); ++i)
+        if (!runFinished(o.outputDir / st.runs[i].name)) todo.push_back(i);
+    fmt::print(
+        "sweep {}: {} runs, {} finished already, {} to run, {} at a time with {} threads each\n",
+        st.file.string(), st.runs.size(), st.runs.size() - todo.size(), todo.size(), jobs, threads);
+
+    Progress progress(double(todo.size()), "runs");
+    std::map<pid_t, std::size_t> running;
+    std::size_t next = 0, finished = 0, failed = 0;
+    while (next < todo.size() || !running.empty()) {
+        while (next < todo.size() && int(running.size()) < jobs) {
+            const auto& run = st.runs[todo[next]];
+            const auto rd = o.outputDir / run.name;
+            std::filesystem::create_directories(rd);
+            running[spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt")] = todo[next];
+            ++next;
+        }
+        int status = 0;
+        const pid_t pid = wait(&status);
+        if (pid < 0) break;
+        const auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const auto& run = st.runs[it->second];
+        const bool ok =
+            WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
+        ++finished;
+        if (!ok) {
+            ++failed;
+            fmt::print("\nrun {} failed (see {})\n", run.name,
+                       (o.outputDir / run.name / "log.txt").string());
+        }
+        running.erase(it);
+        progress.update(double(finished), fmt::format("{} failed", failed), true);
+    }
+    progress.finish();
+    const int rc = collectStudy(st, o.outputDir);
+    return failed ? 1 : rc;
+}
+
+} // namespace granula

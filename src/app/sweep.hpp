@@ -1,0 +1,28 @@
+#pragma once
+// `granula sweep STUDY`: runs every case of a study (N at once on this machine, or as a SLURM
+// array job), skips finished runs, restarts interrupted ones from their checkpoint, and
+// collects results.csv, the figures and REPORT.md.
+#include "app/study.hpp"
+
+#include <filesystem>
+
+namespace granula {
+
+struct SweepOptions {
+    std::filesystem::path outputDir;
+    int jobs = 1;
+    int threads = 0; // total threads to divide among the jobs (0: all cores)
+    bool emitSlurm = false;
+    bool collectOnly = false;
+};
+
+int runSweep(const Study& study, const SweepOptions& o);
+// Writes results.csv, the figures and REPORT.md from whatever runs have finished.
+int collectStudy(const Study& study, const std::filesystem::path& dir);
+// The SLURM array job script (one task per run), returned and written to dir/sweep.slurm.
+std::string slurmScript(const Study& study, const std::filesystem::path& dir,
+                        const std::filesystem::path& granula);
+
+bool runFinished(const std::filesystem::path& runDir);
+
+} // namespace granula

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# A run stopped at a checkpoint and continued with --restart ends bit for bit where a straight
+# run ends.
+set -euo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+sed -e 's/^diameter = .*/diameter = 200e-6/' "$src/cases/cluster_collapse.toml" > "$out/c.toml"
+"$granula" run "$out/c.toml" -o "$out/straight" --threads 2 --set simulation.end_time=1e-4 \
+  --set output.interval=2e-5 > /dev/null
+"$granula" run "$out/c.toml" -o "$out/split" --threads 2 --set simulation.end_time=5e-5 \
+  --set output.interval=2e-5 > /dev/null
+test -f "$out/split/checkpoint.bin"
+"$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/log.txt"
+grep -q "restarted from" "$out/log.txt"
+diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/split/history.csv")
+# The split run has one snapshot more (at its first end); the last ones are identical.
+last() { grep -o 'file="[^"]*"' "$1/particles.pvd" | tail -1 | cut -d'"' -f2; }
+test "$(grep -c DataSet "$out/split/particles.pvd")" -eq 7
+cmp "$out/straight/$(last "$out/straight")" "$out/split/$(last "$out/split")"
+echo "restart ok"

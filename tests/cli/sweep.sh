@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# granula sweep end to end on a small DEM study: runs, resumes, emits SLURM, collects, refuses
+# bad studies before any run.
+set -euo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+# A short, small base case.
+sed -e 's/^end_time = .*/end_time = 4e-5/' -e 's/^interval = .*/interval = 2e-5/' \
+    -e 's/^diameter = .*/diameter = 200e-6/' "$src/cases/cluster_collapse.toml" > "$out/base.toml"
+cat > "$out/study.toml" <<'TOML'
+[study]
+base = "base.toml"
+[axes]
+"body.central_acceleration" = [600.0, 2400.0]
+"particles.cohesion_dry" = [75e3, 150e3]
+[plot]
+x = "body.central_acceleration"
+lines = "particles.cohesion_dry"
+TOML
+"$granula" sweep "$out/study.toml" -o "$out/s" -j 2 --threads 2 > "$out/log1.txt"
+test "$(grep -c ',done,' "$out/s/results.csv")" -eq 4
+head -1 "$out/s/results.csv" | grep -q "^run,status,body.central_acceleration,particles.cohesion_dry,.*packing_density_hull"
+test -s "$out/s/REPORT.md"; grep -q "cross_sections.png" "$out/s/REPORT.md"
+test -s "$out/s/packing_density.png"; test -s "$out/s/cross_sections.png"
+test -f "$out/s/central_acceleration-600.0__cohesion_dry-75000.0/case.toml"
+# Resumable: a second call finds everything done and runs nothing.
+"$granula" sweep "$out/study.toml" -o "$out/s" > "$out/log2.txt"
+grep -q "4 finished already, 0 to run" "$out/log2.txt"
+# An interrupted run (no granule.json) is run again.
+rm "$out/s/central_acceleration-2400.0__cohesion_dry-75000.0/granule.json"
+"$granula" sweep "$out/study.toml" -o "$out/s" > "$out/log3.txt"
+grep -q "3 finished already, 1 to run" "$out/log3.txt"
+test -f "$out/s/central_acceleration-2400.0__cohesion_dry-75000.0/granule.json"
+# SLURM: one array task per run, each calling granula run with its --set values.
+"$granula" sweep "$out/study.toml" -o "$out/slurm" --emit slurm > /dev/null
+script="$out/slurm/sweep.slurm"
+grep -q "^#SBATCH --array=0-3$" "$script"
+test "$(grep -c -- "--set 'body.central_acceleration=" "$script")" -eq 4
+grep -q 'exec "$GRANULA" run' "$script"
+bash -n "$script"
+# The emitted script really runs a task (as SLURM would, with the task id set).
+SLURM_ARRAY_TASK_ID=1 SLURM_CPUS_PER_TASK=1 GRANULA="$granula" bash "$script" > /dev/null
+"$granula" sweep "$out/study.toml" -o "$out/slurm" --collect > "$out/log4.txt" || true
+grep -q "collected 1 of 4" "$out/log4.txt"
+test "$(grep -c ',missing,' "$out/slurm/results.csv")" -eq 3
+# Bad studies are refused before any run, naming the key.
+bad() { # pattern, then the [axes] body
+  printf '[study]\nbase = "base.toml"\n[axes]\n%s\n' "$2" > "$out/bad.toml"
+  if msg=$("$granula" sweep "$out/bad.toml" -o "$out/bad" 2>&1); then echo "accepted: $2"; exit 1; fi
+  grep -q -- "$1" <<<"$msg" || { echo "message lacks '$1': $msg"; exit 1; }
+  test ! -d "$out/bad" || test -z "$(ls -A "$out/bad")" || { echo "a run started"; exit 1; }
+}
+bad "particles.cohesion_dyr" '"particles.cohesion_dyr" = [1.0]'
+bad "is an empty list" '"particles.cohesion_dry" = []'
+bad "particles.poisson_ratio = 0.7 is out of range" '"particles.poisson_ratio" = [0.3, 0.7]'
+echo "sweep ok"
