@@ -155,6 +155,54 @@ InterfacePlane planeForFraction(const Vec3& normal, double alpha, const Vec3& ce
     return {n, dot(n, cellOrigin) + u.positive - a * u.scale};
 }
 
+InterfacePolygon cutPolygon(const InterfacePlane& plane, const Vec3& cellOrigin, double dx) {
+    // Crossings of the plane with the 12 edges, ordered by angle about the normal, then the
+    // fan of triangles from their mean gives area and centroid.
+    Vec3 pts[12];
+    int n = 0;
+    const Vec3& nn = plane.normal;
+    for (int axis = 0; axis < 3; ++axis) {
+        const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+        for (int ea = 0; ea < 2; ++ea)
+            for (int eb = 0; eb < 2; ++eb) {
+                Vec3 p0 = cellOrigin;
+                p0[a] += ea * dx, p0[b] += eb * dx;
+                const double f0 = signedDistance(plane, p0);
+                const double f1 = f0 + nn[axis] * dx;
+                if ((f0 > 0) == (f1 > 0) || f0 == f1) continue;
+                const double t = f0 / (f0 - f1);
+                Vec3 p = p0;
+                p[axis] += t * dx;
+                pts[n++] = p;
+            }
+    }
+    InterfacePolygon poly;
+    if (n < 3) return poly;
+    Vec3 mean;
+    for (int q = 0; q < n; ++q) mean += pts[q];
+    mean = mean / n;
+    const Vec3 helper = std::abs(nn.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    Vec3 t1 = cross(nn, helper);
+    t1 = t1 / norm(t1);
+    const Vec3 t2 = cross(nn, t1);
+    double ang[12];
+    for (int q = 0; q < n; ++q) ang[q] = std::atan2(dot(pts[q] - mean, t2), dot(pts[q] - mean, t1));
+    int order[12];
+    for (int q = 0; q < n; ++q) order[q] = q;
+    std::sort(order, order + n, [&](int x, int y) { return ang[x] < ang[y]; });
+    Vec3 c;
+    for (int q = 0; q < n; ++q) {
+        const Vec3& a = pts[order[q]];
+        const Vec3& b = pts[order[(q + 1) % n]];
+        const double area = 0.5 * dot(cross(a - mean, b - mean), nn);
+        poly.area += area;
+        c += (mean + a + b) * (area / 3.0);
+    }
+    if (poly.area > 0) poly.centroid = c / poly.area;
+    poly.area = std::abs(poly.area);
+    return poly;
+}
+
 Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k) {
     auto at = [&](int a, int b, int c) {
         a = std::clamp(a, 0, g.nx - 1), b = std::clamp(b, 0, g.ny - 1),

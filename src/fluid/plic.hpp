@@ -41,6 +41,14 @@ InterfacePlane reconstructPlane(const Grid& g, const std::vector<double>& alpha,
 // liquid, unit length; (0,0,1) where the block is uniform.
 Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k);
 
+// The polygon where the plane cuts the cell [cellOrigin, cellOrigin + dx]^3: its area (m²)
+// and centroid; area 0 where the plane misses the cell.
+struct InterfacePolygon {
+    double area = 0;
+    Vec3 centroid;
+};
+InterfacePolygon cutPolygon(const InterfacePlane& plane, const Vec3& cellOrigin, double dx);
+
 // Unit-cube primitives in reference coordinates ξ ∈ [0,1]³ (exposed for the advection scheme
 // and for tests): fraction of the cube where m·ξ < a, for m_i >= 0 with Σ m_i = 1, and its
 // inverse.

@@ -10,6 +10,9 @@ const std::vector<Validation>& validations() {
     static const std::vector<Validation> v = {
         {"dem", "DEM contact law: Hertz time, restitution, cohesive equilibrium, friction",
          validateDem},
+        {"static-drop",
+         "fluid: drop at rest, parasitic currents, Laplace jump and volume (30^3 to 120^3)",
+         validateStaticDrop},
     };
     return v;
 }

@@ -34,5 +34,6 @@ Check makeCheck(std::string name, double measured, double tolerance, std::string
 
 // Each validation lives in its own file.
 std::vector<Check> validateDem(const ValidationOptions& o);
+std::vector<Check> validateStaticDrop(const ValidationOptions& o);
 
 } // namespace granula

@@ -1,0 +1,456 @@
+// The two-phase flow step (see fluid_solver.hpp for the equations and the order of stages).
+#include "fluid/fluid_solver.hpp"
+
+#include "core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace granula {
+
+namespace {
+
+constexpr int unitOffset[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+} // namespace
+
+FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
+                         const FluidOptions& options)
+    : grid_(grid), props_(props), opt_(options) {
+    const int n[3] = {grid.nx, grid.ny, grid.nz};
+    for (int d = 0; d < 3; ++d) {
+        const bool lo = opt_.boundaries[2 * d] == BoundaryKind::Periodic;
+        const bool hi = opt_.boundaries[2 * d + 1] == BoundaryKind::Periodic;
+        if (lo != hi) throw SimulationError("a periodic side needs its opposite side periodic too");
+        periodic_[d] = lo;
+        if (n[d] < 3) throw SimulationError("the fluid grid needs at least 3 cells per axis");
+    }
+    u_.resize(n[0], n[1], n[2]);
+    work_.resize(n[0], n[1], n[2]);
+    const std::size_t N = grid.cells();
+    alpha_.assign(N, 0.0);
+    rho_.assign(N, props.gasDensity);
+    eta_.assign(N, props.gasViscosity);
+    p_.assign(N, 0.0);
+    kappa_.assign(N, 0.0);
+    hasKappa_.assign(N, 0);
+    force_.assign(N, Vec3());
+    pressureSolver_ = std::make_unique<StructSolver>(n[0], n[1], n[2], periodic_);
+    if (props.liquidViscosity > 0 || props.gasViscosity > 0)
+        for (int c = 0; c < 3; ++c) {
+            int m[3] = {n[0], n[1], n[2]};
+            if (!periodic_[c]) m[c] -= 1;
+            viscousSolver_[c] =
+                std::make_unique<StructSolver>(m[0], m[1], m[2], periodic_, Preconditioner::Jacobi);
+        }
+    interfaceChanged();
+}
+
+FluidSolver::~FluidSolver() = default;
+
+void FluidSolver::setSphere(const Vec3& centre, double radius, int subSamples) {
+    const double dx = grid_.dx;
+    const double halfDiag = 0.5 * std::sqrt(3.0) * dx;
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                const Vec3 xc = grid_.cellCentre(i, j, k);
+                const double r = norm(xc - centre);
+                double a;
+                if (r + halfDiag <= radius)
+                    a = 1.0;
+                else if (r - halfDiag >= radius)
+                    a = 0.0;
+                else {
+                    // Sub-cells, each cut exactly by the tangent plane at its centre.
+                    const double h = dx / subSamples;
+                    double sum = 0;
+                    for (int c = 0; c < subSamples; ++c)
+                        for (int b = 0; b < subSamples; ++b)
+                            for (int q = 0; q < subSamples; ++q) {
+                                const Vec3 o = grid_.origin +
+                                               Vec3(i * dx + q * h, j * dx + b * h, k * dx + c * h);
+                                const Vec3 mid = o + Vec3(0.5 * h, 0.5 * h, 0.5 * h) - centre;
+                                const double l = norm(mid);
+                                if (l == 0) {
+                                    sum += 1;
+                                    continue;
+                                }
+                                const Vec3 nIn = -mid / l; // into the liquid
+                                const InterfacePlane pl{nIn, dot(nIn, centre + (mid / l) * radius)};
+                                sum += cutVolumeFraction(pl, o, h);
+                            }
+                    a = sum / (double(subSamples) * subSamples * subSamples);
+                }
+                alpha_[grid_.index(i, j, k)] = a;
+            }
+    interfaceChanged();
+}
+
+void FluidSolver::interfaceChanged() {
+    updateMaterial();
+}
+
+void FluidSolver::updateMaterial() {
+    const FluidProperties& m = props_;
+    for (std::size_t c = 0; c < alpha_.size(); ++c) {
+        const double a = std::clamp(alpha_[c], 0.0, 1.0);
+        rho_[c] = m.liquidDensity * a + m.gasDensity * (1 - a);
+        eta_[c] = m.liquidViscosity * a + m.gasViscosity * (1 - a);
+    }
+    curvatureStats_ = computeCurvature(grid_, alpha_, periodic_, kappa_, hasKappa_);
+}
+
+double FluidSolver::faceDensity(int c, int i, int j, int k) const {
+    const int* e = unitOffset[c];
+    return 0.5 * (rho_[cell(i, j, k)] + rho_[cell(i - e[0], j - e[1], k - e[2])]);
+}
+
+TimeStepLimits FluidSolver::timeStepLimits() const {
+    TimeStepLimits l;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double umax = maxSpeed();
+    l.advective = umax > 0 ? opt_.cfl * grid_.dx / umax : inf;
+    const double rhoBar = 0.5 * (props_.liquidDensity + props_.gasDensity);
+    const double dx = grid_.dx;
+    l.capillary =
+        props_.surfaceTension > 0
+            ? opt_.capillaryFactor *
+                  std::sqrt(rhoBar * dx * dx * dx / (2 * std::numbers::pi * props_.surfaceTension))
+            : inf;
+    return l;
+}
+
+StepReport FluidSolver::step(double dt) {
+    StepReport r;
+    if (!(dt > 0) || !std::isfinite(dt)) throw SimulationError("fluid time step must be positive");
+    u_.fillGhosts(opt_.boundaries);
+    if (opt_.advectInterface) {
+        r.vof = vof_.advance(grid_, opt_.boundaries, u_, dt, steps_, alpha_);
+        updateMaterial();
+    }
+    r.curvature = curvatureStats_;
+    momentumPredictor(dt);
+    implicitViscosity(dt, r);
+    project(dt, r);
+    time_ += dt;
+    ++steps_;
+    return r;
+}
+
+// Loops over the active faces of component c (those not on a wall).
+template <class F> static void forFaces(const FaceComponent& f, int c, bool periodic, F&& fn) {
+    const int lo = periodic ? 0 : 1, hi = f.n[c] - 1; // face n-1 (last) is a wall or a copy
+    int b0[3] = {0, 0, 0}, e0[3] = {f.n[0], f.n[1], f.n[2]};
+    b0[c] = lo, e0[c] = hi;
+    const bool big = std::size_t(f.n[0]) * f.n[1] * f.n[2] > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (big)
+    for (int k = b0[2]; k < e0[2]; ++k)
+        for (int j = b0[1]; j < e0[1]; ++j)
+            for (int i = b0[0]; i < e0[0]; ++i) fn(i, j, k);
+}
+
+void FluidSolver::momentumPredictor(double dt) {
+    const double dx = grid_.dx, rdx = 1.0 / dx, rdx2 = rdx * rdx;
+    const bool viscous = props_.liquidViscosity > 0 || props_.gasViscosity > 0;
+    for (int c = 0; c < 3; ++c) {
+        const FaceComponent& uc = u_.c[c];
+        FaceComponent& out = work_.c[c];
+        out.data = uc.data;
+        const int* ec = unitOffset[c];
+        forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
+            const double rho = faceDensity(c, i, j, k);
+            double acc = props_.gravity[c];
+            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+            acc += 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
+            const double u0 = uc(i, j, k);
+            for (int d = 0; d < 3; ++d) {
+                const int* ed = unitOffset[d];
+                double a;
+                if (d == c)
+                    a = u0;
+                else {
+                    const FaceComponent& ud = u_.c[d];
+                    a = 0.25 * (ud(i, j, k) + ud(i - ec[0], j - ec[1], k - ec[2]) +
+                                ud(i + ed[0], j + ed[1], k + ed[2]) +
+                                ud(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2]));
+                }
+                if (opt_.advectMomentum) {
+                    const double up = uc(i + ed[0], j + ed[1], k + ed[2]);
+                    const double dn = uc(i - ed[0], j - ed[1], k - ed[2]);
+                    acc -= a > 0 ? a * (u0 - dn) * rdx : a * (up - u0) * rdx;
+                }
+                if (viscous && d != c) {
+                    // Cross terms ∂_d(η ∂_c u_d), the part of ∇·(η∇uᵀ) kept explicit.
+                    const FaceComponent& ud = u_.c[d];
+                    const double etaP =
+                        0.25 *
+                        (eta_[cR] + eta_[cL] + eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
+                         eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2])]);
+                    const double etaM =
+                        0.25 *
+                        (eta_[cR] + eta_[cL] + eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
+                         eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1], k - ec[2] - ed[2])]);
+                    const double gP = ud(i + ed[0], j + ed[1], k + ed[2]) -
+                                      ud(i + ed[0] - ec[0], j + ed[1] - ec[1], k + ed[2] - ec[2]);
+                    const double gM = ud(i, j, k) - ud(i - ec[0], j - ec[1], k - ec[2]);
+                    acc += (etaP * gP - etaM * gM) * rdx2 / rho;
+                }
+            }
+            out(i, j, k) = u0 + dt * acc;
+        });
+    }
+}
+
+void FluidSolver::implicitViscosity(double dt, StepReport& r) {
+    const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
+    if (!viscousSolver_[0]) {
+        for (int c = 0; c < 3; ++c) u_.c[c].data = work_.c[c].data;
+        u_.fillGhosts(opt_.boundaries);
+        return;
+    }
+    work_.fillGhosts(opt_.boundaries);
+    const double dx2 = grid_.dx * grid_.dx;
+    for (int c = 0; c < 3; ++c) {
+        StructSolver& S = *viscousSolver_[c];
+        const int* ec = unitOffset[c];
+        int m[3] = {n[0], n[1], n[2]};
+        const int shift = periodic_[c] ? 0 : 1;
+        m[c] -= shift;
+        const std::size_t N = S.size();
+        system_.resize(N);
+        rhs_.resize(N);
+        x_.resize(N);
+        const FaceComponent& w = work_.c[c];
+#pragma omp parallel for collapse(2) schedule(static) if (N > kParallelCells)
+        for (int a2 = 0; a2 < m[2]; ++a2)
+            for (int a1 = 0; a1 < m[1]; ++a1)
+                for (int a0 = 0; a0 < m[0]; ++a0) {
+                    const std::size_t row = a0 + std::size_t(m[0]) * (a1 + std::size_t(m[1]) * a2);
+                    int I[3] = {a0, a1, a2};
+                    I[c] += shift;
+                    const int i = I[0], j = I[1], k = I[2];
+                    const double rho = faceDensity(c, i, j, k);
+                    double diag = rho * dx2 / dt;
+                    const std::size_t cR = cell(i, j, k),
+                                      cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+                    for (int d = 0; d < 3; ++d) {
+                        const int* ed = unitOffset[d];
+                        double cP, cM;
+                        if (d == c) {
+                            cP = 2 * eta_[cR], cM = 2 * eta_[cL];
+                        } else {
+                            cP = 0.25 * (eta_[cR] + eta_[cL] +
+                                         eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
+                                         eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1],
+                                                   k - ec[2] + ed[2])]);
+                            cM = 0.25 * (eta_[cR] + eta_[cL] +
+                                         eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
+                                         eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1],
+                                                   k - ec[2] - ed[2])]);
+                        }
+                        diag += cP + cM;
+                        double offP = cP, offM = cM;
+                        if (!periodic_[d]) {
+                            if (d == c) {
+                                // The neighbour face on the wall has u = 0 (Dirichlet).
+                                if (I[d] + 1 == n[d]) offP = 0;
+                                if (I[d] - 1 == 0) offM = 0;
+                            } else {
+                                // Mirror ghost: −u (no-slip) or +u (free-slip).
+                                if (I[d] + 1 == n[d]) {
+                                    diag += opt_.boundaries[2 * d + 1] == BoundaryKind::NoSlip
+                                                ? cP
+                                                : -cP;
+                                    offP = 0;
+                                }
+                                if (I[d] == 0) {
+                                    diag +=
+                                        opt_.boundaries[2 * d] == BoundaryKind::NoSlip ? cM : -cM;
+                                    offM = 0;
+                                }
+                            }
+                        }
+                        system_.off[2 * d][row] = offM;
+                        system_.off[2 * d + 1][row] = offP;
+                    }
+                    system_.diag[row] = diag;
+                    rhs_[row] = rho * dx2 / dt * w(i, j, k);
+                    x_[row] = w(i, j, k);
+                }
+        const SolveStats st = S.solve(system_, rhs_, x_, opt_.viscousTolerance);
+        r.viscousIterations += st.iterations;
+        FaceComponent& uc = u_.c[c];
+        for (int a2 = 0; a2 < m[2]; ++a2)
+            for (int a1 = 0; a1 < m[1]; ++a1)
+                for (int a0 = 0; a0 < m[0]; ++a0) {
+                    int I[3] = {a0, a1, a2};
+                    I[c] += shift;
+                    uc(I[0], I[1], I[2]) =
+                        x_[a0 + std::size_t(m[0]) * (a1 + std::size_t(m[1]) * a2)];
+                }
+    }
+    u_.fillGhosts(opt_.boundaries);
+}
+
+void FluidSolver::project(double dt, StepReport& r) {
+    const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
+    const double dx = grid_.dx, sigma = props_.surfaceTension;
+    // Surface tension on faces, σ κ_f (α_R − α_L)/Δx, scaled like the pressure gradient.
+    for (int c = 0; c < 3; ++c) {
+        const int* ec = unitOffset[c];
+        FaceComponent& uc = u_.c[c];
+        forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
+            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+            const double da = alpha_[cR] - alpha_[cL];
+            if (da == 0.0 || sigma == 0.0) return;
+            const int w = hasKappa_[cR] + hasKappa_[cL];
+            if (w == 0) return;
+            const double kf = (hasKappa_[cR] * kappa_[cR] + hasKappa_[cL] * kappa_[cL]) / w;
+            uc(i, j, k) += dt / faceDensity(c, i, j, k) * sigma * kf * da / dx;
+        });
+    }
+    u_.fillGhosts(opt_.boundaries);
+
+    const std::size_t N = grid_.cells();
+    system_.resize(N);
+    rhs_.resize(N);
+    double betaMax = 0;
+    for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+            for (int i = 0; i < n[0]; ++i) {
+                const std::size_t row = grid_.index(i, j, k);
+                const int I[3] = {i, j, k};
+                double diag = 0, div = 0;
+                for (int c = 0; c < 3; ++c) {
+                    const int* ec = unitOffset[c];
+                    const FaceComponent& uc = u_.c[c];
+                    div += uc(i + ec[0], j + ec[1], k + ec[2]) - uc(i, j, k);
+                    double bM = 0, bP = 0;
+                    if (periodic_[c] || I[c] > 0) bM = dt / faceDensity(c, i, j, k);
+                    if (periodic_[c] || I[c] < n[c] - 1)
+                        bP = dt / faceDensity(c, i + ec[0], j + ec[1], k + ec[2]);
+                    system_.off[2 * c][row] = bM;
+                    system_.off[2 * c + 1][row] = bP;
+                    diag += bM + bP;
+                    betaMax = std::max({betaMax, bM, bP});
+                }
+                system_.diag[row] = diag;
+                rhs_[row] = -dx * div;
+            }
+    // Walls and periodic sides leave p defined up to a constant: pin cell 0 (the right-hand
+    // side sums to zero, so this changes nothing else).
+    system_.diag[0] += betaMax;
+    const SolveStats st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
+    r.pressureIterations = st.iterations;
+    r.pressureResidual = st.relativeResidual;
+    for (int c = 0; c < 3; ++c) {
+        const int* ec = unitOffset[c];
+        FaceComponent& uc = u_.c[c];
+        forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
+            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+            uc(i, j, k) -= dt / faceDensity(c, i, j, k) * (p_[cR] - p_[cL]) / dx;
+        });
+    }
+    u_.fillGhosts(opt_.boundaries);
+}
+
+Vec3 FluidSolver::gradAlpha(int i, int j, int k) const {
+    static constexpr double w[3] = {1.0, 2.0, 1.0};
+    Vec3 g;
+    for (int p = -1; p <= 1; ++p)
+        for (int q = -1; q <= 1; ++q) {
+            const double wt = w[p + 1] * w[q + 1];
+            g.x += wt * (alpha_[cell(i + 1, j + p, k + q)] - alpha_[cell(i - 1, j + p, k + q)]);
+            g.y += wt * (alpha_[cell(i + p, j + 1, k + q)] - alpha_[cell(i + p, j - 1, k + q)]);
+            g.z += wt * (alpha_[cell(i + p, j + q, k + 1)] - alpha_[cell(i + p, j + q, k - 1)]);
+        }
+    return g / (32.0 * grid_.dx);
+}
+
+std::vector<Vec3> FluidSolver::gradAlphaField() const {
+    std::vector<Vec3> out(grid_.cells());
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) out[grid_.index(i, j, k)] = gradAlpha(i, j, k);
+    return out;
+}
+
+std::vector<Vec3> FluidSolver::cellVelocity() const {
+    std::vector<Vec3> out(grid_.cells());
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i)
+                out[grid_.index(i, j, k)] = {0.5 * (u_.c[0](i, j, k) + u_.c[0](i + 1, j, k)),
+                                             0.5 * (u_.c[1](i, j, k) + u_.c[1](i, j + 1, k)),
+                                             0.5 * (u_.c[2](i, j, k) + u_.c[2](i, j, k + 1))};
+    return out;
+}
+
+double FluidSolver::liquidVolume() const {
+    double s = 0;
+    for (double a : alpha_) s += a;
+    return s * grid_.cellVolume();
+}
+
+double FluidSolver::kineticEnergy() const {
+    double e = 0;
+    for (int c = 0; c < 3; ++c) {
+        const FaceComponent& uc = u_.c[c];
+        const int lo = periodic_[c] ? 0 : 1;
+        for (int k = 0; k < uc.n[2]; ++k)
+            for (int j = 0; j < uc.n[1]; ++j)
+                for (int i = 0; i < uc.n[0]; ++i) {
+                    const int I[3] = {i, j, k};
+                    if (I[c] < lo || I[c] >= uc.n[c] - 1) continue;
+                    const double v = uc(i, j, k);
+                    e += 0.5 * faceDensity(c, i, j, k) * v * v;
+                }
+    }
+    return e * grid_.cellVolume();
+}
+
+double FluidSolver::maxSpeed() const {
+    double m = 0;
+    for (int c = 0; c < 3; ++c) {
+        const FaceComponent& uc = u_.c[c];
+        for (int k = 0; k < uc.n[2]; ++k)
+            for (int j = 0; j < uc.n[1]; ++j)
+                for (int i = 0; i < uc.n[0]; ++i) m = std::max(m, std::abs(uc(i, j, k)));
+    }
+    return m;
+}
+
+double FluidSolver::interfaceArea() const {
+    // −d(liquid volume)/d(offset) of a cut is the area of its polygon; the cut volume is a
+    // piecewise cubic in the offset, so a central difference is accurate to ~h².
+    double area = 0;
+    const double dx = grid_.dx, h = 1e-5 * dx;
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                if (!isInterfaceCell(alpha_[grid_.index(i, j, k)])) continue;
+                const InterfacePlane p = plane(i, j, k);
+                const Vec3 o = grid_.origin + Vec3(i * dx, j * dx, k * dx);
+                const double fm = cutVolumeFraction({p.normal, p.offset - h}, o, dx);
+                const double fp = cutVolumeFraction({p.normal, p.offset + h}, o, dx);
+                area += (fm - fp) / (2 * h) * dx * dx * dx;
+            }
+    return area;
+}
+
+double FluidSolver::divergenceNorm() const {
+    double m = 0;
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                const double d = u_.c[0](i + 1, j, k) - u_.c[0](i, j, k) + u_.c[1](i, j + 1, k) -
+                                 u_.c[1](i, j, k) + u_.c[2](i, j, k + 1) - u_.c[2](i, j, k);
+                m = std::max(m, std::abs(d) / grid_.dx);
+            }
+    return m;
+}
+
+} // namespace granula

@@ -1,0 +1,148 @@
+#pragma once
+// Incompressible two-phase Navier–Stokes with a VoF liquid fraction, MODEL.md §3:
+//     ∇·u = 0,
+//     ρ (∂u/∂t + u·∇u) = −∇p + ∇·(η(∇u + ∇uᵀ)) + σκ∇α + ρg + f_c,
+//     ρ = ρ_l α + ρ_g (1 − α),   η = η_l α + η_g (1 − α),
+// on a uniform staggered (MAC) grid in a box with no-slip, free-slip or periodic sides.
+// One step (first order in time, Chorin projection):
+//   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
+//   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection;
+//   3. implicit viscosity (2η ∂_c u_c along its own axis, η ∂_d u_c across), one SPD Helmholtz
+//      solve per component: unconditionally stable (amplification (1+λ)/(1+2λ) for the
+//      explicit remainder), so viscosity does not limit Δt;
+//   4. projection: ∇·(Δt/ρ_f ∇p) = ∇·u** + ∇·(Δt/ρ_f σκ_f ∇_f α), then
+//      u = u** + Δt/ρ_f (σκ_f ∇_f α − ∇_f p): surface tension enters every face exactly like
+//      the pressure gradient (balanced force), so a drop with constant κ stays at rest with
+//      p = σκα.
+// Stable step: min(CFL Δx/|u|max, √(ρ̄ Δx³/(2πσ)) with ρ̄ = (ρ_l + ρ_g)/2). SI units.
+#include "core/grid.hpp"
+#include "fluid/curvature.hpp"
+#include "fluid/face_field.hpp"
+#include "fluid/plic.hpp"
+#include "fluid/struct_solver.hpp"
+#include "fluid/vof_advection.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace granula {
+
+struct FluidProperties {
+    double liquidDensity = 1000.0;  // kg/m³
+    double gasDensity = 0.83;       // kg/m³
+    double liquidViscosity = 0.1;   // Pa·s
+    double gasViscosity = 2.4e-5;   // Pa·s
+    double surfaceTension = 0.0707; // N/m
+    Vec3 gravity;                   // m/s²
+};
+
+struct FluidOptions {
+    BoxBoundaries boundaries{BoundaryKind::NoSlip, BoundaryKind::NoSlip, BoundaryKind::NoSlip,
+                             BoundaryKind::NoSlip, BoundaryKind::NoSlip, BoundaryKind::NoSlip};
+    double cfl = 0.3;             // advective Courant number (≤ 0.5 keeps the VoF bounded)
+    double capillaryFactor = 1.0; // fraction of √(ρ̄Δx³/(2πσ)) used
+    double pressureTolerance = 1e-10;
+    double viscousTolerance = 1e-6;
+    bool advectMomentum = true;
+    bool advectInterface = true;
+};
+
+// What the time step was limited by, for the progress line.
+struct TimeStepLimits {
+    double advective = 0, capillary = 0;
+    double stable() const { return std::min(advective, capillary); }
+    const char* limitedBy() const { return advective < capillary ? "CFL" : "capillary"; }
+};
+
+struct StepReport {
+    int pressureIterations = 0;
+    double pressureResidual = 0;
+    int viscousIterations = 0;
+    VofAdvectionStats vof;
+    CurvatureStats curvature;
+};
+
+class FluidSolver {
+  public:
+    FluidSolver(const Grid& grid, const FluidProperties& props, const FluidOptions& options);
+    ~FluidSolver();
+
+    // Initial liquid fraction: exact cut volumes of a sphere (sub-sampled, then PLIC-exact
+    // cells are not needed: 0 <= α <= 1 anywhere), or set alpha() directly and call
+    // interfaceChanged().
+    void setSphere(const Vec3& centre, double radius, int subSamples = 8);
+    std::vector<double>& alphaMutable() { return alpha_; }
+    void interfaceChanged(); // recompute ρ, η, κ after an outside change of α
+
+    StepReport step(double dt);
+    TimeStepLimits timeStepLimits() const;
+    double stableTimeStep() const { return timeStepLimits().stable(); }
+
+    // Read access (cell-centred, x-fastest on grid()).
+    const Grid& grid() const { return grid_; }
+    const std::vector<double>& alpha() const { return alpha_; }
+    const std::vector<double>& pressure() const { return p_; }
+    const std::vector<double>& curvature() const { return kappa_; } // 1/m, interface cells
+    const std::vector<std::uint8_t>& hasCurvature() const { return hasKappa_; }
+    const std::vector<double>& viscosity() const { return eta_; }
+    const std::vector<double>& density() const { return rho_; }
+    Vec3 gradAlpha(int i, int j, int k) const; // 1/m, Youngs-weighted central differences
+    std::vector<Vec3> gradAlphaField() const;
+    std::vector<Vec3> cellVelocity() const; // face velocities averaged to centres
+    InterfacePlane plane(int i, int j, int k) const {
+        return reconstructPlane(grid_, alpha_, i, j, k);
+    }
+    const FaceVelocity& faceVelocity() const { return u_; }
+    FaceVelocity& faceVelocityMutable() { return u_; }
+    // Volume force density f_c (N/m³) added to the momentum equation at every step until
+    // changed: the coupling spreads particle reactions with it. Cell-centred, averaged to faces.
+    std::vector<Vec3>& volumeForce() { return force_; }
+
+    const FluidProperties& properties() const { return props_; }
+    const FluidOptions& options() const { return opt_; }
+    double time() const { return time_; }
+    long steps() const { return steps_; }
+
+    // Diagnostics.
+    double liquidVolume() const;   // m³
+    double kineticEnergy() const;  // J, Σ ½ ρ_f u_f² over faces
+    double maxSpeed() const;       // m/s, max over faces of |u_c|
+    double interfaceArea() const;  // m², Σ of the PLIC polygon areas
+    double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
+
+  private:
+    void updateMaterial();
+    void momentumPredictor(double dt);
+    void implicitViscosity(double dt, StepReport& r);
+    void project(double dt, StepReport& r);
+    double faceDensity(int c, int i, int j, int k) const;
+    // Cell index that wraps periodic axes and clamps at walls (one cell out at most).
+    std::size_t cell(int i, int j, int k) const {
+        return grid_.index(wrap(0, i, grid_.nx), wrap(1, j, grid_.ny), wrap(2, k, grid_.nz));
+    }
+    int wrap(int d, int v, int n) const {
+        if (v >= 0 && v < n) return v;
+        if (periodic_[d]) return v < 0 ? v + n : v - n;
+        return v < 0 ? 0 : n - 1;
+    }
+
+    Grid grid_;
+    FluidProperties props_;
+    FluidOptions opt_;
+    std::array<bool, 3> periodic_{};
+    FaceVelocity u_, work_;
+    std::vector<double> alpha_, rho_, eta_, p_, kappa_;
+    std::vector<std::uint8_t> hasKappa_;
+    CurvatureStats curvatureStats_;
+    std::vector<Vec3> force_;
+    VofAdvection vof_;
+    std::unique_ptr<StructSolver> pressureSolver_;
+    std::array<std::unique_ptr<StructSolver>, 3> viscousSolver_;
+    StencilSystem system_;
+    std::vector<double> rhs_, x_;
+    double time_ = 0;
+    long steps_ = 0;
+};
+
+} // namespace granula
