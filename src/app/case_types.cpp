@@ -9,6 +9,8 @@ const std::vector<CaseType>& caseTypes() {
     static const std::vector<CaseType> types = {
         {"dem", "particles only: the DEM engine with walls and body forces", declareDemCase,
          runDemCase, infoDemCase},
+        {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
+         declareFluidCase, runFluidCase, infoFluidCase},
     };
     return types;
 }

@@ -34,5 +34,8 @@ void declareCommonKeys(Schema& s);
 void declareDemCase(Schema& s);
 int runDemCase(const Case& c, const RunOptions& o);
 void infoDemCase(const Case& c);
+void declareFluidCase(Schema& s);
+int runFluidCase(const Case& c, const RunOptions& o);
+void infoFluidCase(const Case& c);
 
 } // namespace granula

@@ -1,0 +1,40 @@
+#pragma once
+// Evaporation source, MODEL.md §3 eq. 12, applied only in interface cells (0 < α < 1):
+//     α̇_ev = −½ D κ (c_f − c_∞)/ρ_l |∇α|,
+// κ the total curvature (2/R for a sphere). For a sphere ∫|∇α| dV = 4πR², so
+//     dV/dt = −4π R D (c_f − c_∞)/ρ_l  and  R² = R0² − 2 D (c_f − c_∞) t / ρ_l (d²-law).
+// |∇α| of a cell is taken as its PLIC fragment area over the cell volume (the exact cell mean
+// of |∇α| for a sharp interface), so the discrete sink sums to −½ D κ Δc/ρ_l × area. The
+// source never adds liquid (κ < 0 or c_f < c_∞ give zero) and never takes a cell below α = 0.
+// Units: D m²/s, c kg/m³, ρ_l kg/m³, α̇ 1/s.
+#include "core/grid.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace granula {
+
+struct EvaporationParams {
+    double diffusion = 20.7e-6;    // D, m²/s (table 2)
+    double surfaceVapour = 2.42;   // c_f, kg/m³
+    double ambientVapour = 0.0;    // c_∞, kg/m³
+    double liquidDensity = 1000.0; // ρ_l, kg/m³
+    // The d²-law slope dR²/dt = −2 D (c_f − c_∞)/ρ_l (m²/s).
+    double d2Slope() const {
+        return -2.0 * diffusion * (surfaceVapour - ambientVapour) / liquidDensity;
+    }
+};
+
+struct EvaporationStats {
+    double volumeRemoved = 0; // m³ this step
+    int cells = 0;            // interface cells that lost liquid
+    int limited = 0;          // cells emptied before the full sink (α would go negative)
+};
+
+// Apply the sink over dt to alpha in place; kappa/hasKappa from the fluid solver.
+EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
+                                  const std::vector<double>& kappa,
+                                  const std::vector<std::uint8_t>& hasKappa,
+                                  const EvaporationParams& p, double dt);
+
+} // namespace granula
