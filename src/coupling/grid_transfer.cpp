@@ -1,0 +1,15 @@
+#include "coupling/grid_transfer.hpp"
+
+namespace granula {
+
+void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity) {
+    if (forceDensity.size() != g.cells()) forceDensity.assign(g.cells(), Vec3{});
+    const double invV = 1.0 / g.cellVolume();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const TrilinearStencil s = trilinearStencil(g, p.position[i]);
+        const Vec3 f = -invV * p.external[i];
+        for (int m = 0; m < 8; ++m) forceDensity[s.cell[m]] += s.weight[m] * f;
+    }
+}
+
+} // namespace granula

@@ -1,0 +1,28 @@
+#pragma once
+// Particle <-> grid transfer for the two-way coupling, MODEL.md §2 (paper eq. 13):
+// fluid quantities are interpolated to a particle with the trilinear weights of
+// core/grid.hpp, and the reaction of the coupling force is spread back with the same weights,
+//
+//     f_c(cell) = - sum_p w_p(cell) F_p / V_cell,
+//
+// so that sum_cells f_c V_cell = - sum_p F_p exactly (momentum is conserved between the
+// phases). Units: F in N, f_c in N/m^3.
+#include "core/grid.hpp"
+#include "particles/particles.hpp"
+
+#include <vector>
+
+namespace granula {
+
+inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, const Vec3& p) {
+    const TrilinearStencil s = trilinearStencil(g, p);
+    Vec3 v;
+    for (int m = 0; m < 8; ++m) v += s.weight[m] * field[s.cell[m]];
+    return v;
+}
+
+// Adds the reaction of every particle's coupling force (particles.external) to forceDensity
+// (one Vec3 per cell, resized if needed). Serial: called once per fluid step, O(particles).
+void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity);
+
+} // namespace granula
