@@ -40,7 +40,8 @@ template <class S> void ParticleSurfaceCoupling::applyWith(const S& surface, Par
     Vec3* f = p.external.data();
     const CouplingParams c = params_;
     const std::vector<Vec3>* u = velocity_;
-#pragma omp parallel for schedule(static)
+    // A parallel region costs microseconds: not worth it for a handful of particles.
+#pragma omp parallel for schedule(static) if (n > 64)
     for (std::size_t i = 0; i < n; ++i) {
         const double r = rad[i];
         const SurfaceSample s = surface.sample(x[i], r);

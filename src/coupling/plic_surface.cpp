@@ -22,7 +22,9 @@ bool interfaceCell(const Grid& g, const std::vector<double>& a, int i, int j, in
             p[d] += s;
             if (p[d] < 0 || p[d] >= dims[d]) continue;
             const double w = a[g.index(p[0], p[1], p[2])];
-            if (full ? w < 1.0 - kPure : w > kPure) return true;
+            // Only a pure neighbour of the other phase: next to a cut cell the cut cell's plane
+            // is the interface, and a full cell's own plane would lie on its face.
+            if (full ? w <= kPure : w >= 1.0 - kPure) return true;
         }
     return false;
 }

@@ -4,8 +4,8 @@
 // the plane of the interface cell that holds the centre's foot point on that plane, and n is
 // that plane's normal (into the liquid).
 //
-// Interface cells: 0 < alpha < 1, and full or empty cells with a face neighbour of the other
-// phase (an interface lying on a cell face leaves no cut cell). Their planes are built once per
+// Interface cells: 0 < alpha < 1, and full or empty cells with a pure face neighbour of the
+// other phase (an interface lying exactly on a cell face leaves no cut cell). Their planes are built once per
 // alpha field (update), with the normal of interface_normal.hpp and the fluid's exact
 // planeForFraction; a particle then only looks them up. Choosing the plane by the foot point
 // keeps one plane for a particle moving along the normal of a flat interface, so h_c is exactly

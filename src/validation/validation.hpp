@@ -34,5 +34,7 @@ Check makeCheck(std::string name, double measured, double tolerance, std::string
 
 // Each validation lives in its own file.
 std::vector<Check> validateDem(const ValidationOptions& o);
+std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o);
+std::vector<Check> validateCapillaryPinning(const ValidationOptions& o);
 
 } // namespace granula
