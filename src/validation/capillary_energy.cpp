@@ -3,8 +3,8 @@
 // v = sqrt(v0^2 + 2W/m), W = (8/3) pi sigma r^2 cos Theta the integral of eq. 18, or v0 for a
 // particle turned back (v0^2 + 2W/m <= 0).
 #include "coupling/capillary_force.hpp"
+#include "io/plot.hpp"
 #include "validation/capillary_scenarios.hpp"
-#include "validation/plot_script.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -153,7 +153,7 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
                passageWork(CapillaryLawParams::from(sigma, 0.0), r),
                paperPrintedPassageWork(sigma, r, 1.0), 100.0 * (ratio - 1.0));
 
-    runPlotScript("plot_capillary_energy.py",
+    plot("plot_capillary_energy.py",
                   {(o.outputDir / "capillary_energy.csv").string(),
                    (o.outputDir / "capillary_energy.png").string(), fmt::format("{:.10g}", r),
                    fmt::format("{:.10g}", kCapillaryDensity), fmt::format("{:.10g}", sigma)});

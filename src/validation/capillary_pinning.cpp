@@ -3,8 +3,8 @@
 // come to rest at h_eq = r cos Theta or leave the surface, as an independent 1-D integration
 // of m h'' = F_cap(h) - 6 pi eta r h' says.
 #include "coupling/capillary_force.hpp"
+#include "io/plot.hpp"
 #include "validation/capillary_scenarios.hpp"
-#include "validation/plot_script.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -129,7 +129,7 @@ std::vector<Check> validateCapillaryPinning(const ValidationOptions& o) {
                                                mismatch, mismatch - mismatchFar)));
     }
 
-    runPlotScript("plot_capillary_pinning.py",
+    plot("plot_capillary_pinning.py",
                   {(o.outputDir / "capillary_pinning_traj.csv").string(),
                    (o.outputDir / "capillary_pinning.csv").string(),
                    (o.outputDir / "capillary_pinning.png").string()});
