@@ -162,3 +162,18 @@ TEST(CaseFile, WallArrayElementsAreChecked) {
             {}, &key);
     EXPECT_EQ(key, "walls[0].normall");
 }
+
+TEST(CaseFile, ResolvedCaseOpensEachTableOnce) {
+    // Keys of one table declared apart (as two modules do) still print under one header.
+    Schema s;
+    s.real("a.x", "", "x").defaultsTo(1.0);
+    s.real("b.y", "", "y").defaultsTo(2.0);
+    s.real("a.z", "", "z").defaultsTo(3.0);
+    const std::string t = parseCase("", "case.toml", s).toToml();
+    EXPECT_EQ(t.find("[a]"), t.rfind("[a]")) << t;
+    Schema s2;
+    s2.real("a.x", "", "x").defaultsTo(1.0);
+    s2.real("b.y", "", "y").defaultsTo(2.0);
+    s2.real("a.z", "", "z").defaultsTo(3.0);
+    EXPECT_DOUBLE_EQ(parseCase(t, "resolved.toml", s2).real("a.z"), 3.0);
+}

@@ -227,8 +227,20 @@ std::string Case::toToml() const {
     std::ostringstream out;
     std::string table;
     bool started = false;
+    auto tableOf = [](const std::string& path) {
+        auto dot = path.rfind('.');
+        return dot == std::string::npos ? std::string() : path.substr(0, dot);
+    };
     auto emit = [&](const Case& c, const std::string& header, bool arrayElement) {
-        for (const auto& path : c.order_) {
+        // Keys of one table together (modules may declare into a table another one opened),
+        // tables in the order they first appear: a TOML table may be opened only once.
+        std::vector<std::string> paths = c.order_;
+        std::map<std::string, std::size_t> first;
+        for (std::size_t i = 0; i < paths.size(); ++i) first.emplace(tableOf(paths[i]), i);
+        std::stable_sort(paths.begin(), paths.end(), [&](const auto& a, const auto& b) {
+            return first.at(tableOf(a)) < first.at(tableOf(b));
+        });
+        for (const auto& path : paths) {
             const auto& e = c.entries_.at(path);
             auto dot = path.rfind('.');
             std::string t = dot == std::string::npos ? "" : path.substr(0, dot);
