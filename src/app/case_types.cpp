@@ -11,6 +11,8 @@ const std::vector<CaseType>& caseTypes() {
          runDemCase, infoDemCase},
         {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
          declareFluidCase, runFluidCase, infoFluidCase},
+        {"drying", "a drop of suspension drying into a granule (fluid + DEM + capillary coupling)",
+         declareDryingCase, runDryingCase, infoDryingCase},
     };
     return types;
 }

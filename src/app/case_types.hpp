@@ -39,4 +39,8 @@ void declareFluidCase(Schema& s);
 int runFluidCase(const Case& c, const RunOptions& o);
 void infoFluidCase(const Case& c);
 
+void declareDryingCase(Schema& s);
+int runDryingCase(const Case& c, const RunOptions& o);
+void infoDryingCase(const Case& c);
+
 } // namespace granula

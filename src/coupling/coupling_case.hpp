@@ -5,14 +5,18 @@
 // [pressure_force] the forces.
 #include "core/case_file.hpp"
 #include "coupling/particle_surface_coupling.hpp"
+#include "fluid/fluid_solver.hpp"
 
 namespace granula {
 
-void declareCapillaryKeys(Schema& s);
+// fromFluid: a coupled case, where surface tension and viscosities are the fluid's keys and
+// the surface is the liquid field (no analytic shape keys).
+void declareCapillaryKeys(Schema& s, bool fromFluid = false);
 
 SurfaceMode readSurfaceMode(const Case& c);
 // The forces' parameters; cross-key checks (drag on without a viscosity) throw CaseError.
-CouplingParams readCouplingParams(const Case& c);
+// With `fluid`, sigma and the viscosities are taken from it.
+CouplingParams readCouplingParams(const Case& c, const FluidProperties* fluid = nullptr);
 // surface.shape with its keys, for surface.mode = "analytic" (and to build a fixed alpha field).
 Surface readAnalyticSurface(const Case& c);
 double readMinGradient(const Case& c);

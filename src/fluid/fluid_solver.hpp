@@ -102,6 +102,11 @@ class FluidSolver {
     const FluidProperties& properties() const { return props_; }
     const FluidOptions& options() const { return opt_; }
     double time() const { return time_; }
+    // Restart: the clock and pressure (the solver's first guess) of a saved state; set alpha
+    // and the face velocity through their mutable accessors, then call interfaceChanged().
+    void restoreState(double time, long steps, std::vector<double> pressure) {
+        time_ = time, steps_ = steps, p_ = std::move(pressure);
+    }
     long steps() const { return steps_; }
 
     // Diagnostics.

@@ -24,11 +24,14 @@ std::string formatDuration(double s) {
 }
 
 void Progress::update(double time, const std::string& fields, bool force) {
+    update(time, endTime_ > 0 ? time / endTime_ : 0.0, fields, force);
+}
+
+void Progress::update(double time, double frac, const std::string& fields, bool force) {
     const auto now = std::chrono::steady_clock::now();
     if (!force && std::chrono::duration<double>(now - last_).count() < interval_) return;
     last_ = now;
     const double el = elapsed();
-    const double frac = endTime_ > 0 ? time / endTime_ : 0.0;
     const double eta = frac > 0 ? el * (1.0 - frac) / frac : -1;
     const std::string where = countLabel_.empty()
                                   ? fmt::format("t = {:.4e} s", time)

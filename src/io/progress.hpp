@@ -12,6 +12,8 @@ class Progress {
     explicit Progress(double endTime, std::string countLabel = "");
     // `fields` is extra text (e.g. "steps/s 1.2e5"); printed at most every `interval` s.
     void update(double time, const std::string& fields, bool force = false);
+    // With the fraction done given (when the end is not a time, e.g. "until the drop is dry").
+    void update(double time, double fraction, const std::string& fields, bool force = false);
     void finish();
     double elapsed() const;
 

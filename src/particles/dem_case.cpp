@@ -12,7 +12,7 @@
 
 namespace granula {
 
-void declareDemKeys(Schema& s) {
+void declareDemKeys(Schema& s, DemKeyOptions o) {
     s.real("particles.radius", "m", "particle radius").positive();
     s.real("particles.density", "kg/m^3", "particle density").positive();
     s.real("particles.youngs_modulus", "Pa", "Young's modulus E").positive();
@@ -27,8 +27,10 @@ void declareDemKeys(Schema& s) {
         .nonNegative()
         .defaultsTo(0.0);
 
-    s.vector("insertion.centre", "m", "centre of the sphere the particles are placed in");
-    s.real("insertion.diameter", "m", "diameter of that sphere (the drop)").positive();
+    if (o.insertionSphere) {
+        s.vector("insertion.centre", "m", "centre of the sphere the particles are placed in");
+        s.real("insertion.diameter", "m", "diameter of that sphere (the drop)").positive();
+    }
     s.real("insertion.solid_fraction", "", "solid volume fraction to fill (or give count)")
         .range(0.0, 0.38, true, false)
         .optional();
@@ -41,8 +43,10 @@ void declareDemKeys(Schema& s) {
            "case file")
         .optional();
 
-    s.vector("domain.min", "m", "lower corner of the box");
-    s.vector("domain.max", "m", "upper corner of the box");
+    if (o.box) {
+        s.vector("domain.min", "m", "lower corner of the box");
+        s.vector("domain.max", "m", "upper corner of the box");
+    }
     s.boolean("domain.walls", "the six box faces are walls").defaultsTo(true);
     s.boolean("domain.wall_cohesion", "cohesion acts at the box walls").defaultsTo(true);
     s.boolean("domain.wall_friction", "friction acts at the box walls").defaultsTo(true);
@@ -142,7 +146,7 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
 
 // The particles of a peer code's data file: same radius and density as the case declares (the
 // engine's material and time step are derived from those), centres inside the box.
-Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Vec3& hi) {
+Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Vec3& hi, double R) {
     const std::string key = "insertion.positions_file";
     if (c.given("insertion.solid_fraction") || c.given("insertion.count"))
         c.fail(key, "give either insertion.positions_file or insertion.solid_fraction / "
@@ -185,7 +189,6 @@ Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Ve
         p.add(rows[k].position, Vec3{}, s.radius, s.material.density);
         p.id.back() = rows[k].id; // output then names particles as the file does
     }
-    const double R = 0.5 * c.real("insertion.diameter");
     s.achievedSolidFraction = volume / (4.0 / 3.0 * std::numbers::pi * R * R * R);
     s.insertionSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -194,9 +197,9 @@ Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Ve
 
 } // namespace
 
-std::size_t caseParticleCount(const Case& c) {
+std::size_t caseParticleCount(const Case& c, std::optional<InsertionSphere> sphere) {
     const double r = c.real("particles.radius");
-    const double R = 0.5 * c.real("insertion.diameter");
+    const double R = sphere ? sphere->radius : 0.5 * c.real("insertion.diameter");
     if (c.has("insertion.positions_file")) {
         try {
             return readLammpsData(positionsFile(c)).size();
@@ -210,7 +213,7 @@ std::size_t caseParticleCount(const Case& c) {
     return 0;
 }
 
-DemSetup buildDem(const Case& c) {
+DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere) {
     DemSetup s;
     s.material = readMaterial(c);
     s.radius = c.real("particles.radius");
@@ -220,16 +223,17 @@ DemSetup buildDem(const Case& c) {
     const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
     for (int k = 0; k < 3; ++k)
         if (!(hi[k] > lo[k])) c.fail("domain.max", "must exceed domain.min in every component");
-    const Vec3 centre = c.vector("insertion.centre");
-    const double R = 0.5 * c.real("insertion.diameter");
+    const Vec3 centre = sphere ? sphere->centre : c.vector("insertion.centre");
+    const double R = sphere ? sphere->radius : 0.5 * c.real("insertion.diameter");
     for (int k = 0; k < 3; ++k)
         if (centre[k] - R < lo[k] || centre[k] + R > hi[k])
-            c.fail("insertion.diameter", "the insertion sphere must lie inside the domain box");
+            c.fail(sphere ? sphere->key : "insertion.diameter",
+                   "the insertion sphere must lie inside the domain box");
     if (2.0 * s.radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
 
     Particles p;
     if (c.has("insertion.positions_file"))
-        p = particlesFromFile(c, s, lo, hi);
+        p = particlesFromFile(c, s, lo, hi, R);
     else
         p = insertParticles(c, s, centre, R);
     s.count = p.size();

@@ -4,10 +4,25 @@
 #include "particles/dem.hpp"
 
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace granula {
 
-void declareDemKeys(Schema& s);
+// What the DEM declares. A coupled case takes the box from the fluid's keys (same names) and
+// the insertion sphere from the drop, so it leaves those out.
+struct DemKeyOptions {
+    bool box = true;             // domain.min, domain.max
+    bool insertionSphere = true; // insertion.centre, insertion.diameter
+};
+void declareDemKeys(Schema& s, DemKeyOptions o = {});
+
+// The sphere the particles are inserted in, where it does not come from insertion.* keys.
+struct InsertionSphere {
+    Vec3 centre;
+    double radius = 0;
+    std::string key; // the case key that sets it, named in errors
+};
 
 struct DemSetup {
     Material material;
@@ -23,10 +38,10 @@ struct DemSetup {
 
 // Checks cross-key consistency (time step against the stability limit, walls, ...) and
 // inserts the particles. Throws CaseError naming the key.
-DemSetup buildDem(const Case& c);
+DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere = std::nullopt);
 Material readMaterial(const Case& c);
 // Particles the case will have: from the positions file, the count or the solid fraction.
-std::size_t caseParticleCount(const Case& c);
+std::size_t caseParticleCount(const Case& c, std::optional<InsertionSphere> sphere = std::nullopt);
 double demTimeStep(const Case& c, const Material& m, double radius);
 
 } // namespace granula

@@ -1,0 +1,301 @@
+// `simulation.type = "drying"`: the coupled drying of one drop of suspension (MODEL.md §4),
+// ending when the drop is dry; then its granule is measured (MODEL.md §5).
+#include "analysis/granule_report.hpp"
+#include "app/case_types.hpp"
+#include "app/interrupt.hpp"
+#include "coupling/coupling_case.hpp"
+#include "coupling/drying.hpp"
+#include "evaporation/vapour.hpp"
+#include "fluid/fluid_case.hpp"
+#include "io/checkpoint.hpp"
+#include "io/history.hpp"
+#include "io/particle_output.hpp"
+#include "io/plot.hpp"
+#include "io/progress.hpp"
+#include "io/vtk.hpp"
+#include "particles/dem_case.hpp"
+#include "particles/dem_checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace granula {
+
+void declareDryingCase(Schema& s) {
+    declareFluidKeys(s);
+    declareDemKeys(s, DemKeyOptions{false, false});
+    declareCapillaryKeys(s, true);
+    s.real("drying.end_liquid_fraction", "", "the drop is dry below this fraction of its liquid")
+        .range(0.0, 1.0, true, true)
+        .defaultsTo(1e-3);
+    s.real("evaporation.speedup", "", "factor on the evaporation rate (saves time; see docs)")
+        .range(1.0, 100.0)
+        .defaultsTo(1.0);
+}
+
+namespace {
+
+InsertionSphere dropSphere(const Case& c) {
+    const Grid g = readFluidGrid(c);
+    return {c.has("drop.centre") ? c.vector("drop.centre") : g.origin + 0.5 * g.extent(),
+            0.5 * c.real("drop.diameter"), "drop.diameter"};
+}
+
+struct Built {
+    FluidSetup fluid;
+    DemSetup dem;
+    std::unique_ptr<DryingRun> run;
+};
+
+Built build(const Case& c) {
+    Built b;
+    b.fluid = buildFluid(c);
+    if (b.fluid.dropRadius <= 0) c.fail("drop.diameter", "a drying case needs a drop");
+    const SurfaceMode mode = readSurfaceMode(c);
+    if (mode == SurfaceMode::Analytic)
+        c.fail("surface.mode", "a drying case takes the surface from the liquid field: allowed "
+                               "\"alpha_gradient\" or \"plic\"");
+    b.dem = buildDem(c, dropSphere(c));
+    const FluidProperties props = b.fluid.solver->properties();
+    const CouplingParams params = readCouplingParams(c, &props);
+    Surface surface;
+    if (mode == SurfaceMode::Plic)
+        surface = PlicSurface{};
+    else {
+        AlphaGradientSurface a;
+        a.minGradientDx = readMinGradient(c);
+        surface = a;
+    }
+    EvaporationParams evap = b.fluid.evap;
+    evap.diffusion *= c.real("evaporation.speedup");
+    b.run = std::make_unique<DryingRun>(std::move(b.fluid.solver), std::move(b.dem.dem),
+                                        ParticleSurfaceCoupling(params, surface),
+                                        b.fluid.evaporation, evap, b.dem.dt);
+    return b;
+}
+
+} // namespace
+
+void infoDryingCase(const Case& c) {
+    infoFluidCase(c);
+    const Material m = readMaterial(c);
+    const double r = c.real("particles.radius");
+    const auto sphere = dropSphere(c);
+    const std::size_t n = caseParticleCount(c, sphere);
+    const double dt = demTimeStep(c, m, r);
+    const double tR = m.rayleighTime(r);
+    EvaporationParams e = readEvaporation(c);
+    const double speedup = c.real("evaporation.speedup");
+    const double tDry = sphere.radius * sphere.radius / (-e.d2Slope() * speedup);
+    fmt::print("  particles                {}  (solid fraction {:.4f} of the drop)\n", n,
+               double(n) * std::pow(r / sphere.radius, 3));
+    fmt::print("  Rayleigh time            {:.4e} s\n", tR);
+    fmt::print("  DEM time step            {:.4e} s  ({:.3f} Rayleigh times)\n", dt, dt / tR);
+    fmt::print("  drying time (d2-law)     {:.4g} s with speed-up {:g}: ~{:.3g} DEM steps\n", tDry,
+               speedup, tDry / dt);
+}
+
+int runDryingCase(const Case& c, const RunOptions& o) {
+    Built b = build(c);
+    DryingRun& run = *b.run;
+    FluidSolver& fluid = run.fluid();
+    Dem& dem = run.dem();
+    const Grid& g = fluid.grid();
+    const std::size_t n = dem.particles().size();
+    fmt::print("drop: {:.4g} m in a {} x {} x {} grid; {} particles (solid fraction {:.4f}); DEM "
+               "step {:.4e} s\n",
+               2 * b.fluid.dropRadius, g.nx, g.ny, g.nz, n, b.dem.achievedSolidFraction, b.dem.dt);
+    const double endTime = c.real("simulation.end_time");
+    const double endLiquid = c.real("drying.end_liquid_fraction");
+    const double outEvery = c.real("output.interval");
+    const double histEvery = c.real("output.history_interval");
+    const bool vtk = c.boolean("output.vtk");
+
+    std::filesystem::create_directories(o.outputDir / "vtk");
+    ParticleSnapshots snaps(o.outputDir);
+    PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
+    int fluidSnapshots = 0;
+    const std::vector<std::string> columns = {"time",
+                                              "liquid_left",
+                                              "liquid_volume",
+                                              "mean_distance",
+                                              "particle_kinetic_energy",
+                                              "contacts",
+                                              "mean_coordination",
+                                              "max_overlap_over_r",
+                                              "fluid_dt",
+                                              "substeps",
+                                              "max_fluid_speed",
+                                              "coupling_force_x",
+                                              "coupling_force_y",
+                                              "coupling_force_z"};
+    double nextOut = outEvery, nextHist = histEvery;
+    const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    if (o.restart) {
+        const CheckpointReader r(checkpointFile);
+        restoreDem(r, dem);
+        fluid.alphaMutable() = r.read<double>("fluid.alpha");
+        for (int d = 0; d < 3; ++d)
+            fluid.faceVelocityMutable().c[d].data = r.read<double>("fluid.u" + std::to_string(d));
+        fluid.volumeForce() = r.read<Vec3>("fluid.force");
+        fluid.restoreState(r.value<double>("fluid.time"), r.value<long>("fluid.steps"),
+                           r.read<double>("fluid.pressure"));
+        fluid.interfaceChanged();
+        run.setInitialLiquidVolume(r.value<double>("run.initial_volume"));
+        nextOut = r.value<double>("run.next_output");
+        nextHist = r.value<double>("run.next_history");
+        fluidSnapshots = int(fluidSeries.resume(fluid.time()));
+        snaps.resume(fluid.time());
+        fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
+    }
+    HistoryCsv history =
+        o.restart ? HistoryCsv::resume(o.outputDir / "history.csv", columns, fluid.time())
+                  : HistoryCsv(o.outputDir / "history.csv", columns);
+    auto checkpoint = [&] {
+        CheckpointWriter w(checkpointFile);
+        saveDem(w, dem);
+        w.write("fluid.alpha", fluid.alpha());
+        for (int d = 0; d < 3; ++d)
+            w.write("fluid.u" + std::to_string(d), fluid.faceVelocity().c[d].data);
+        w.write("fluid.force", fluid.volumeForce());
+        w.write("fluid.pressure", fluid.pressure());
+        w.value("fluid.time", fluid.time());
+        w.value("fluid.steps", fluid.steps());
+        w.value("run.initial_volume", run.initialLiquidVolume());
+        w.value("run.next_output", nextOut);
+        w.value("run.next_history", nextHist);
+        w.commit();
+    };
+    auto writeFluid = [&](const std::filesystem::path& file) {
+        const std::vector<Vec3> u = fluid.cellVelocity();
+        CellData d;
+        d.scalars = {
+            {"alpha", &fluid.alpha()}, {"p", &fluid.pressure()}, {"kappa", &fluid.curvature()}};
+        d.vectors = {{"u", &u}, {"f_c", &fluid.volumeForce()}};
+        writeGridVti(file, g, d);
+    };
+    DryingStepReport last;
+    auto record = [&](bool snapshot) {
+        const auto& d = dem.diagnostics();
+        const Vec3 fc = run.lastCouplingForce();
+        history.row({fluid.time(), run.liquidLeft(), fluid.liquidVolume(),
+                     run.meanDistanceToCentre(), dem.kineticEnergy(), double(d.contacts),
+                     n ? 2.0 * d.contacts / double(n) : 0.0, d.maxOverlapOverRadius, last.dt,
+                     double(last.substeps), fluid.maxSpeed(), fc.x, fc.y, fc.z});
+        if (snapshot && vtk) {
+            snaps.write(dem, d);
+            const std::string name = fmt::format("vtk/fluid_{:05d}.vti", fluidSnapshots++);
+            writeFluid(o.outputDir / name);
+            fluidSeries.add(fluid.time(), name);
+        }
+    };
+    // The last state that passed the checks, written if the run blows up.
+    std::vector<Vec3> goodX = dem.particles().position;
+    std::vector<double> goodAlpha = fluid.alpha();
+    double goodTime = fluid.time();
+    auto check = [&]() {
+        std::string what;
+        const auto& p = dem.particles();
+        for (std::size_t i = 0; i < n && what.empty(); ++i)
+            if (!std::isfinite(norm2(p.position[i])) || !std::isfinite(norm2(p.velocity[i])))
+                what = fmt::format("particle {} has a non-finite position or velocity", p.id[i]);
+        if (what.empty() && dem.diagnostics().maxOverlapOverRadius > 1.0)
+            what = fmt::format("an overlap reached {:.3g} radii",
+                               dem.diagnostics().maxOverlapOverRadius);
+        const double umax = fluid.maxSpeed();
+        if (what.empty() && (!std::isfinite(umax) || umax * last.dt / g.dx > 1.0))
+            what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g})", umax, umax * last.dt / g.dx);
+        if (what.empty() && !std::isfinite(fluid.liquidVolume()))
+            what = "liquid volume is not finite";
+        if (what.empty()) {
+            goodX = p.position, goodAlpha = fluid.alpha(), goodTime = fluid.time();
+            return;
+        }
+        dem.particles().position = goodX;
+        fluid.alphaMutable() = goodAlpha;
+        snaps.writeFile(o.outputDir / "last_good.vtu", dem, ContactDiagnostics{});
+        writeFluid(o.outputDir / "last_good.vti");
+        throw SimulationError(fmt::format(
+            "blow-up at fluid step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) in "
+            "{}/last_good.vtu and .vti; try a smaller solver.capillary_factor or dem.time_step",
+            fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string()));
+    };
+
+    if (!o.restart) {
+        dem.recordNextForces();
+        dem.computeForces();
+        record(true);
+    }
+    installStopHandler();
+    Progress progress(endTime);
+    const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
+    double lastCheckpoint = 0, lastWall = 0;
+    long lastFluid = fluid.steps(), lastDem = dem.steps();
+    auto dry = [&] { return run.liquidLeft() < endLiquid; };
+    while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
+        const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
+        // Outputs land on their times; a step is never cut below a tenth of its stable size.
+        const double maxDt = std::max(toEvent, 0.1 * fluid.stableTimeStep());
+        const bool hist =
+            fluid.time() + std::min(maxDt, fluid.stableTimeStep()) >= nextHist * (1 - 1e-9);
+        if (hist) dem.recordNextForces();
+        // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
+        // of a step are those of its first sub-step, close enough for a history.
+        last = run.step(maxDt);
+        const bool out = fluid.time() >= nextOut * (1 - 1e-9) || dry();
+        if (hist || out) {
+            check();
+            record(out);
+            while (nextHist <= fluid.time() * (1 + 1e-12)) nextHist += histEvery;
+            while (nextOut <= fluid.time() * (1 + 1e-12)) nextOut += outEvery;
+        }
+        const double wall = progress.elapsed();
+        if (wall - lastWall > 1.0 || dry()) {
+            const double frac =
+                std::max(fluid.time() / endTime, (1.0 - run.liquidLeft()) / (1.0 - endLiquid));
+            progress.update(
+                fluid.time(), std::min(1.0, frac),
+                fmt::format("liquid {:5.1f} %  fluid steps/s {:.3g}  DEM steps/s {:.3g}",
+                            100.0 * run.liquidLeft(),
+                            (fluid.steps() - lastFluid) / (wall - lastWall),
+                            (dem.steps() - lastDem) / (wall - lastWall)),
+                dry());
+            lastWall = wall, lastFluid = fluid.steps(), lastDem = dem.steps();
+        }
+        if (wall - lastCheckpoint > checkpointEvery) checkpoint(), lastCheckpoint = wall;
+        if (stopRequested()) {
+            checkpoint();
+            progress.finish();
+            fmt::print("stopped at t = {:.6e} s; continue with: granula run {} --restart\n",
+                       fluid.time(), (o.outputDir / "case.toml").string());
+            return 130;
+        }
+    }
+    progress.finish();
+    if (!(fluid.time() < endTime * (1 - 1e-12) && !dry())) {
+        dem.recordNextForces();
+        dem.computeForces();
+        record(true);
+    }
+    checkpoint();
+    const double wall = progress.elapsed();
+    fmt::print(
+        "{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {} ({:.3g} DEM particle-steps/s)\n",
+        dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
+        formatDuration(wall), dem.steps() * double(n) / wall);
+    const auto gm =
+        writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
+                           RunFacts{fluid.time(), wall, run.liquidLeft()});
+    plot("plot_drying_curve.py",
+         {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
+    fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "
+               "outer radius {:.4g} m\n",
+               gm.granule, gm.strays, gm.packingDensityHull, gm.packingDensityEquivalentSphere,
+               gm.outerRadius);
+    fmt::print("output: {}\n", o.outputDir.string());
+    return 0;
+}
+
+} // namespace granula

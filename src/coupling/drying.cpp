@@ -1,0 +1,92 @@
+#include "coupling/drying.hpp"
+
+#include "coupling/grid_transfer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granula {
+
+DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> dem,
+                     ParticleSurfaceCoupling coupling, bool evaporation, EvaporationParams evap,
+                     double demTimeStep)
+    : fluid_(std::move(fluid)), dem_(std::move(dem)), coupling_(std::move(coupling)),
+      evaporation_(evaporation), evap_(evap), demDt_(demTimeStep),
+      initialVolume_(fluid_->liquidVolume()) {
+    const Grid& g = fluid_->grid();
+    reaction_.assign(g.cells(), Vec3{});
+    for (const auto& x : dem_->particles().position)
+        centre_ += x / double(dem_->particles().size());
+    updateSurface();
+    dem_->couplingForces = [this](double, Particles& p) { couplingForces(p); };
+    // The first half kick of the first step needs the coupling forces of the initial state.
+    dem_->computeForces();
+    std::fill(reaction_.begin(), reaction_.end(), Vec3{});
+    couplingSum_ = Vec3{};
+}
+
+void DryingRun::updateSurface() {
+    const Grid& g = fluid_->grid();
+    std::visit(
+        [&](auto& s) {
+            using S = std::decay_t<decltype(s)>;
+            if constexpr (std::is_same_v<S, AlphaGradientSurface> || std::is_same_v<S, PlicSurface>)
+                s.update(g, fluid_->alpha(), &fluid_->curvature());
+        },
+        coupling_.surface());
+    if (coupling_.params().drag) {
+        cellVelocity_ = fluid_->cellVelocity();
+        coupling_.setFluidVelocity(g, cellVelocity_);
+    }
+    dem_->setLiquidFraction({&fluid_->grid(), &fluid_->alpha()});
+}
+
+void DryingRun::couplingForces(Particles& p) {
+    coupling_.apply(p);
+    spreadReaction(fluid_->grid(), p, reaction_);
+    for (const auto& f : p.external) couplingSum_ += f;
+}
+
+DryingStepReport DryingRun::step(double maxDt) {
+    DryingStepReport r;
+    // 1. time step
+    r.dt = std::min(fluid_->stableTimeStep(), maxDt);
+    r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
+    // 2. evaporation
+    if (evaporation_) {
+        r.evaporation = applyEvaporation(fluid_->grid(), fluid_->alphaMutable(),
+                                         fluid_->curvature(), fluid_->hasCurvature(), evap_, r.dt);
+        fluid_->interfaceChanged();
+    }
+    // 3. the fluid step, with the reaction of the previous step's coupling forces
+    r.fluid = fluid_->step(r.dt);
+    // 4. fluid -> particles
+    updateSurface();
+    // 5. DEM sub-steps, coupling forces at every one
+    std::fill(reaction_.begin(), reaction_.end(), Vec3{});
+    couplingSum_ = Vec3{};
+    dem_->setDt(r.dt / r.substeps);
+    for (int s = 0; s < r.substeps; ++s) dem_->step();
+    // 6. particles -> fluid: the mean over the sub-steps
+    const double w = 1.0 / r.substeps;
+    auto& f = fluid_->volumeForce();
+    f.resize(reaction_.size());
+    for (std::size_t c = 0; c < reaction_.size(); ++c) f[c] = w * reaction_[c];
+    couplingForce_ = w * couplingSum_;
+    return r;
+}
+
+Vec3 DryingRun::lastReactionForce() const {
+    Vec3 s;
+    for (const auto& f : fluid_->volumeForce()) s += f;
+    return s * fluid_->grid().cellVolume();
+}
+
+double DryingRun::meanDistanceToCentre() const {
+    const auto& x = dem_->particles().position;
+    double d = 0;
+    for (const auto& p : x) d += norm(p - centre_);
+    return x.empty() ? 0.0 : d / double(x.size());
+}
+
+} // namespace granula

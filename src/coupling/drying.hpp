@@ -1,0 +1,78 @@
+#pragma once
+// The coupled drying of one drop (MODEL.md §4; DESIGN.md's step list): the fluid carries the
+// drop and its evaporation, the DEM the particles, and the particle-surface coupling joins
+// them both ways. One step() is one fluid step with the DEM sub-steps inside it:
+//
+//   1. the time step: the fluid's own limits (CFL, capillary), the DEM's for the sub-steps;
+//   2. evaporation: the alpha sink at the interface (never adds liquid);
+//   3. the fluid step: VoF advection, curvature and surface tension, momentum and projection,
+//      with the particles' reaction force density of the previous step;
+//   4. fluid -> particles: the surface representation takes the new alpha (and the velocity
+//      field, for the drag);
+//   5. DEM sub-steps; at each, the coupling forces are evaluated at the particles' current
+//      positions (the engine's hook), and their reaction is spread onto the grid;
+//   6. particles -> fluid: the spread reaction, averaged over the sub-steps, is the force
+//      density of the next fluid step (eq. 13: it sums to minus the particles' coupling force).
+//
+// The alpha field carries the suspension (liquid and particles: alpha = 1 throughout the drop,
+// MODEL.md §2), so "liquid left" is the alpha volume over its initial value.
+#include "coupling/particle_surface_coupling.hpp"
+#include "evaporation/evaporation.hpp"
+#include "fluid/fluid_solver.hpp"
+#include "particles/dem.hpp"
+
+#include <memory>
+
+namespace granula {
+
+struct DryingStepReport {
+    double dt = 0;
+    int substeps = 0;
+    StepReport fluid;
+    EvaporationStats evaporation;
+};
+
+class DryingRun {
+  public:
+    DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> dem,
+              ParticleSurfaceCoupling coupling, bool evaporation, EvaporationParams evap,
+              double demTimeStep);
+
+    DryingStepReport step(double maxDt);
+
+    FluidSolver& fluid() { return *fluid_; }
+    const FluidSolver& fluid() const { return *fluid_; }
+    Dem& dem() { return *dem_; }
+    const Dem& dem() const { return *dem_; }
+    const ParticleSurfaceCoupling& coupling() const { return coupling_; }
+
+    double time() const { return fluid_->time(); }
+    double initialLiquidVolume() const { return initialVolume_; }
+    double liquidLeft() const { return fluid_->liquidVolume() / initialVolume_; }
+    double meanDistanceToCentre() const;
+    // Momentum balance of the last step: the particles' coupling force summed over particles
+    // and averaged over the sub-steps, and the force density handed to the fluid summed over
+    // the grid (times the cell volume). They are equal and opposite.
+    Vec3 lastCouplingForce() const { return couplingForce_; }
+    Vec3 lastReactionForce() const;
+    double demTimeStep() const { return demDt_; }
+    void setInitialLiquidVolume(double v) { initialVolume_ = v; } // restart
+
+  private:
+    void couplingForces(Particles& p);
+    void updateSurface();
+
+    std::unique_ptr<FluidSolver> fluid_;
+    std::unique_ptr<Dem> dem_;
+    ParticleSurfaceCoupling coupling_;
+    bool evaporation_;
+    EvaporationParams evap_;
+    double demDt_;
+    double initialVolume_;
+    Vec3 centre_;
+    std::vector<Vec3> cellVelocity_;
+    std::vector<Vec3> reaction_; // spread reaction, summed over the sub-steps of a step
+    Vec3 couplingSum_, couplingForce_;
+};
+
+} // namespace granula
