@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace granula {
 
@@ -54,8 +55,22 @@ DryingStepReport DryingRun::step(double maxDt) {
     r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
     // 2. evaporation
     if (evaporation_) {
-        r.evaporation = applyEvaporation(fluid_->grid(), fluid_->alphaMutable(),
-                                         fluid_->curvature(), fluid_->hasCurvature(), evap_, r.dt);
+        // Where a cell has no curvature estimate, the curvature of the equivalent sphere; and
+        // once the rest of the drop is smaller than two cells in radius, there everywhere:
+        // its local curvature is no longer resolved (and, left to it, the last drops of a
+        // few cells never dry).
+        const double v = fluid_->liquidVolume();
+        const double rEq = std::cbrt(3.0 * v / (4.0 * std::numbers::pi));
+        const double fallback = v > 0 ? 2.0 / rEq : 0.0;
+        const Grid& g = fluid_->grid();
+        if (rEq < 2.0 * g.dx) {
+            const std::vector<double> kappa(g.cells(), fallback);
+            const std::vector<std::uint8_t> has(g.cells(), 1);
+            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), kappa, has, evap_, r.dt);
+        } else {
+            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),
+                                             fluid_->hasCurvature(), evap_, r.dt, fallback);
+        }
         fluid_->interfaceChanged();
     }
     // 3. the fluid step, with the reaction of the previous step's coupling forces

@@ -10,7 +10,7 @@ namespace granula {
 EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
                                   const std::vector<double>& kappa,
                                   const std::vector<std::uint8_t>& hasKappa,
-                                  const EvaporationParams& p, double dt) {
+                                  const EvaporationParams& p, double dt, double fallbackCurvature) {
     EvaporationStats st;
     const double dc = p.surfaceVapour - p.ambientVapour;
     if (dc <= 0 || p.diffusion <= 0) return st;
@@ -23,12 +23,14 @@ EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
         for (int j = 0; j < g.ny; ++j)
             for (int i = 0; i < g.nx; ++i) {
                 const std::size_t c = g.index(i, j, k);
-                if (!isInterfaceCell(alpha[c]) || !hasKappa[c] || kappa[c] <= 0) continue;
+                if (!isInterfaceCell(alpha[c])) continue;
+                const double kc = hasKappa[c] ? kappa[c] : fallbackCurvature;
+                if (kc <= 0) continue;
                 const InterfacePlane pl = reconstructPlane(g, alpha, i, j, k);
                 const double area =
                     cutPolygon(pl, g.origin + Vec3(i * dx, j * dx, k * dx), dx).area;
                 if (area <= 0) continue;
-                sink.push_back({c, rate * kappa[c] * area / V * dt});
+                sink.push_back({c, rate * kc * area / V * dt});
             }
     for (const auto& [c, d] : sink) {
         const double take = std::min(d, alpha[c]);

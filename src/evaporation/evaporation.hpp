@@ -32,9 +32,13 @@ struct EvaporationStats {
 };
 
 // Apply the sink over dt to alpha in place; kappa/hasKappa from the fluid solver.
+// fallbackCurvature (1/m) stands in where a cell has no curvature estimate: the last cells of
+// a vanishing drop are too small for height functions, and without it they never dry. A
+// caller passes the curvature of the sphere of the remaining volume, 2/R_eq (0: no fallback).
 EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
                                   const std::vector<double>& kappa,
                                   const std::vector<std::uint8_t>& hasKappa,
-                                  const EvaporationParams& p, double dt);
+                                  const EvaporationParams& p, double dt,
+                                  double fallbackCurvature = 0.0);
 
 } // namespace granula

@@ -37,6 +37,10 @@ void declareDemKeys(Schema& s, DemKeyOptions o) {
     s.integer("insertion.count", "number of particles (or give solid_fraction)")
         .range(1, 1e8)
         .optional();
+    s.text("insertion.region", "whole: every sphere inside the insertion sphere; centres: only "
+                               "the centres (spheres stick out by up to a radius)")
+        .oneOf({"whole", "centres"})
+        .defaultsTo(std::string("whole"));
     s.integer("insertion.seed", "random seed of the insertion").range(0, 9.2e18).defaultsTo(1LL);
     s.text("insertion.positions_file",
            "LAMMPS data file with the particles (instead of random insertion), relative to the "
@@ -121,15 +125,23 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
                                            "insertion.count");
     s.count = hasCount ? std::size_t(c.integer("insertion.count"))
                        : particleCountFor(R, s.radius, c.real("insertion.solid_fraction"));
-    if (double(s.count) * std::pow(s.radius / R, 3) > 0.38)
+    // Random sequential insertion jams near 0.38 of the volume the centres may take.
+    const bool centres = c.text("insertion.region") == "centres";
+    const double Rc = centres ? R : R - s.radius;
+    if (double(s.count) * std::pow(s.radius / Rc, 3) > 0.36)
         c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
-               "more particles than random insertion can place (solid fraction above 0.38)");
+               fmt::format("more particles than random insertion can place: {:.3f} of the volume "
+                           "open to their centres, above 0.36{}",
+                           double(s.count) * std::pow(s.radius / Rc, 3),
+                           centres ? "" : "; insertion.region = \"centres\" lets spheres stick "
+                                          "out of a small drop"));
 
     const auto t0 = std::chrono::steady_clock::now();
     InsertionResult ins;
     try {
         ins = insertInSphere(centre, R, s.radius, s.count,
-                             std::uint64_t(c.integer("insertion.seed")));
+                             std::uint64_t(c.integer("insertion.seed")),
+                             c.text("insertion.region") == "centres");
     } catch (const std::runtime_error& e) {
         c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction", e.what());
     }

@@ -39,8 +39,8 @@ std::vector<std::size_t> spaceFillingOrder(const std::vector<Vec3>& x, const Vec
 }
 
 InsertionResult insertInSphere(const Vec3& centre, double R, double r, std::size_t count,
-                               std::uint64_t seed) {
-    const double Rc = R - r; // centres within Rc keep every sphere inside the container
+                               std::uint64_t seed, bool centresOnly) {
+    const double Rc = centresOnly ? R : R - r; // R - r keeps every sphere inside the container
     if (!(Rc > 0.0)) throw std::invalid_argument("insertion: particles larger than the container");
     // A background grid of cells of edge d/sqrt(3) holds at most one centre each, so an
     // overlap test looks at a fixed 5^3 neighbourhood and a free cell list drives sampling.

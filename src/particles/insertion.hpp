@@ -17,8 +17,10 @@ struct InsertionResult {
 // Random sequential addition of equal spheres of radius r, wholly inside the sphere
 // (centre, containerRadius), until `count` are placed. Throws if it cannot get there.
 // The result is ordered along a space-filling curve so neighbours sit close in memory.
+// With centresOnly, only the centres must lie inside (spheres may stick out by up to r): small
+// drops, a few particles across, cannot hold 30 vol% of whole spheres by random insertion.
 InsertionResult insertInSphere(const Vec3& centre, double containerRadius, double r,
-                               std::size_t count, std::uint64_t seed);
+                               std::size_t count, std::uint64_t seed, bool centresOnly = false);
 
 // The permutation that orders points along a Morton curve over the cube [lo, lo + extent]^3
 // (points outside are clamped to its faces): order[k] is the index of the k-th point.

@@ -1,0 +1,105 @@
+// The coupled drying run on a tiny drop, to dryness: momentum handed between the phases at
+// every step, liquid gone, particles kept in the box, a physical packing, threads agreeing.
+#include "app/case_types.hpp"
+#include "analysis/granule.hpp"
+#include "coupling/drying_case.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+using namespace granula;
+
+namespace {
+
+// R = 3 cells, ~19 particles, evaporation sped up 8x: dry in ~2 ms of simulated time.
+const char* kTinyDrop = R"(
+[simulation]
+type = "drying"
+end_time = 0.02
+[output]
+interval = 1e-3
+history_interval = 1e-4
+[domain]
+max = [160e-6, 160e-6, 160e-6]
+[grid]
+nx = 12
+[fluid]
+liquid_viscosity = 0.1
+surface_tension = 7.07e-3
+[drop]
+diameter = 80e-6
+[evaporation]
+enabled = true
+speedup = 8.0
+[particles]
+radius = 10e-6
+density = 2000.0
+youngs_modulus = 1.7e6
+poisson_ratio = 0.35
+damping = 0.2
+friction_coefficient = 2.0
+cohesion_dry = 150e3
+cohesion_wet = 75e3
+[insertion]
+solid_fraction = 0.3
+region = "centres"
+[capillary]
+contact_angle = 60.0
+)";
+
+struct Outcome {
+    double liquidLeft, packing, time;
+    std::size_t strays;
+    double worstMomentumError;
+    bool inside;
+};
+
+Outcome dryTinyDrop(int threads) {
+    omp_set_num_threads(threads);
+    Schema s;
+    declareCommonKeys(s);
+    declareDryingKeys(s);
+    const Case c = parseCase(kTinyDrop, "tiny.toml", s);
+    DryingSetup setup = buildDrying(c);
+    DryingRun& run = *setup.run;
+    Outcome o{};
+    double scale = 0;
+    while (run.liquidLeft() >= 1e-3 && run.time() < 0.02) {
+        run.step(1e9);
+        const Vec3 fp = run.lastCouplingForce(), ff = run.lastReactionForce();
+        double magnitude = 0;
+        for (const auto& f : run.dem().particles().external) magnitude += norm(f);
+        scale = std::max(scale, magnitude);
+        o.worstMomentumError = std::max(o.worstMomentumError, norm(fp + ff) / std::max(magnitude, 1e-300));
+    }
+    EXPECT_GT(scale, 0.0) << "the capillary force never acted";
+    o.liquidLeft = run.liquidLeft();
+    o.time = run.time();
+    o.inside = true;
+    for (const auto& x : run.dem().particles().position)
+        for (int k = 0; k < 3; ++k) o.inside = o.inside && x[k] > 0 && x[k] < 160e-6;
+    // Packing from the granule measures of the final state.
+    const auto m = measureGranule(run.dem().particles().position, run.dem().particles().radius);
+    o.packing = m.packingDensityHull;
+    o.strays = m.strays;
+    omp_set_num_threads(1);
+    return o;
+}
+
+} // namespace
+
+TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
+    const Outcome a = dryTinyDrop(1);
+    EXPECT_LT(a.liquidLeft, 1e-3);
+    // d2-law: R0^2 / (2 D c_f / rho_l x 8) = 2.0 ms; the particles do not change it much.
+    EXPECT_NEAR(a.time, 2.0e-3, 0.5e-3);
+    EXPECT_TRUE(a.inside);
+    EXPECT_LT(a.worstMomentumError, 1e-12);
+    EXPECT_GT(a.packing, 0.1);
+    EXPECT_LT(a.packing, 0.74); // below the densest packing of spheres
+    const Outcome b = dryTinyDrop(2);
+    EXPECT_NEAR(b.time, a.time, 0.02 * a.time);
+    EXPECT_NEAR(b.packing, a.packing, 0.05 * a.packing);
+}
