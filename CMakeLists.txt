@@ -24,6 +24,9 @@ if(GRANULA_WERROR)
 endif()
 if(GRANULA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC documents that sanitizer instrumentation can raise false -Warray-bounds and similar
+  # warnings; the same code is warning-free in the plain build.
+  add_compile_options(-Wno-array-bounds -Wno-stringop-overflow -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
