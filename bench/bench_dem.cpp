@@ -48,19 +48,29 @@ const Dem* packedCluster() {
     return dem.get();
 }
 
+// LIGGGHTS's own cluster at the end of its timed phase (bench/dump_to_data.py writes it from
+// the peer's dump.final): the same configuration, so the same contacts, for both codes.
+const Dem* peerCluster() {
+    static std::unique_ptr<Dem> dem = []() -> std::unique_ptr<Dem> {
+        const auto file = kPeer / "packed_liggghts.data";
+        if (!std::filesystem::exists(file)) return nullptr;
+        Schema schema;
+        auto [type, c] = readCaseFile(
+            kCase, {"insertion.positions_file=" + file.string(), "body.central_acceleration=0.0"},
+            schema);
+        return std::move(buildDem(c).dem);
+    }();
+    return dem.get();
+}
+
 double contactsPerParticle(Dem& dem) {
     dem.recordNextForces();
     dem.computeForces();
     return 2.0 * double(dem.diagnostics().contacts) / double(dem.particles().size());
 }
 
-void TimedPhase(benchmark::State& state) {
-    const Dem* packed = packedCluster();
-    if (!packed) {
-        state.SkipWithError("no particle file (bench/peers/liggghts/gen_positions.py failed)");
-        return;
-    }
-    Dem dem = *packed;
+void timeSteps(benchmark::State& state, const Dem& start) {
+    Dem dem = start;
     const int threads = int(state.range(0));
     omp_set_num_threads(threads);
     const long builds0 = dem.neighbors().builds();
@@ -72,7 +82,23 @@ void TimedPhase(benchmark::State& state) {
     state.counters["steps_per_rebuild"] =
         double(state.iterations()) / double(std::max(1L, dem.neighbors().builds() - builds0));
 }
+
+void TimedPhase(benchmark::State& state) {
+    if (const Dem* packed = packedCluster())
+        timeSteps(state, *packed);
+    else
+        state.SkipWithError("no particle file (bench/peers/liggghts/gen_positions.py failed)");
+}
 BENCHMARK(TimedPhase)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void TimedPhaseOnPeerCluster(benchmark::State& state) {
+    if (const Dem* packed = peerCluster())
+        timeSteps(state, *packed);
+    else
+        state.SkipWithError("no bench/peers/liggghts/packed_liggghts.data: run "
+                            "bench/run_dem_vs_liggghts.sh first");
+}
+BENCHMARK(TimedPhaseOnPeerCluster)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // One neighbour-list build of the packed cluster (the cost a rebuild adds to its step).
 void NeighborListBuild(benchmark::State& state) {

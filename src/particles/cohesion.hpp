@@ -10,6 +10,11 @@ inline double intersectionRadius2(double ri, double rj, double d2) {
     const double s = ri + rj, t = ri - rj;
     return (s * s - d2) * (d2 - t * t) / (4.0 * d2);
 }
+// The same with 1/d^2 given (the hot loop has it from the division that gives the normal).
+inline double intersectionRadius2(double ri, double rj, double d2, double invD2) {
+    const double s = ri + rj, t = ri - rj;
+    return 0.25 * (s * s - d2) * (d2 - t * t) * invD2;
+}
 // A sphere on a plane (infinite radius): a^2 = delta (2 r - delta).
 inline double wallIntersectionRadius2(double r, double overlap) {
     return overlap * (2.0 * r - overlap);

@@ -49,7 +49,10 @@ struct ContactLaw {
 
 // One contact, given its geometry: n from j to i, overlap delta > 0, rbar, the intersection
 // radius squared a2 and the relative velocity v_i - v_j. Returns the force on i and updates the
-// history xi. `elastic` receives the stored normal elastic energy.
+// history xi. `elastic` receives the stored normal elastic energy. FixedStiffness: the law has
+// a fixed k (callers choose the instantiation from law.fixedStiffness >= 0, so the Mindlin path
+// carries no division).
+template <bool FixedStiffness>
 inline Vec3 contactForce(const ContactLaw& law, const Vec3& n, double overlap, double rbar,
                          double a2, const Vec3& vij, double dt, Vec3& xi, bool dry,
                          double& elastic) {
@@ -62,11 +65,21 @@ inline Vec3 contactForce(const ContactLaw& law, const Vec3& n, double overlap, d
     Vec3 f = fn * n;
     if (law.friction) {
         const Vec3 vt = vij - vn * n;
-        f += frictionForce(xi, n, vt, dt, law.tangentialStiffness(s, rbar),
-                           law.mu * std::abs(fe + fv));
+        const double kt =
+            FixedStiffness ? law.fixedStiffness * s / rbar : law.mindlinCoefficient * s;
+        f += frictionForce(xi, n, vt, dt, kt, law.mu * std::abs(fe + fv));
     }
     elastic = hertzEnergy(law.effectiveModulus, s, overlap);
     return f;
+}
+
+// The law as given (either stiffness), for callers outside the hot loop.
+inline Vec3 contactForce(const ContactLaw& law, const Vec3& n, double overlap, double rbar,
+                         double a2, const Vec3& vij, double dt, Vec3& xi, bool dry,
+                         double& elastic) {
+    return law.fixedStiffness >= 0.0
+               ? contactForce<true>(law, n, overlap, rbar, a2, vij, dt, xi, dry, elastic)
+               : contactForce<false>(law, n, overlap, rbar, a2, vij, dt, xi, dry, elastic);
 }
 
 } // namespace granula

@@ -7,6 +7,10 @@
 
 namespace granula {
 
+// Below this many particles a parallel region costs more than it saves (and a few-particle
+// test on a busy machine would wait on the scheduler at every barrier).
+constexpr std::size_t kParallelMin = 64;
+
 Dem::Dem(Particles particles, const Material& material, std::vector<Wall> walls, double dt,
          double skin)
     : p_(std::move(particles)), material_(material), law_(ContactLaw::from(material)),
@@ -27,11 +31,14 @@ Dem::Dem(Particles particles, const Material& material, std::vector<Wall> walls,
 double Dem::kineticEnergy() const {
     double e = 0.0;
     const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static) reduction(+ : e)
+#pragma omp parallel for schedule(static) reduction(+ : e) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) e += 0.5 * p_.mass[i] * norm2(p_.velocity[i]);
     return e;
 }
 
+// Velocity Verlet. The first half kick, the drift and the rebuild test (has any particle moved
+// more than skin/2 since the list was built?) share one pass; the second half kick is done
+// inside the force evaluation, as soon as a particle's force is complete.
 void Dem::step() {
     const std::size_t n = p_.size();
     Vec3* x = p_.position.data();
@@ -39,16 +46,27 @@ void Dem::step() {
     const Vec3* f = p_.force.data();
     const double* im = p_.invMass.data();
     const double h = 0.5 * dt_, dt = dt_;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        v[i] += (h * im[i]) * f[i];
-        x[i] += dt * v[i];
+    const auto& x0 = list_.positionsAtBuild();
+    const double limit2 = 0.25 * list_.skin() * list_.skin();
+    int rebuild = x0.size() != n || list_.builds() == 0;
+    const Vec3* xb = x0.data();
+    if (rebuild) {
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+        for (std::size_t i = 0; i < n; ++i) {
+            v[i] += (h * im[i]) * f[i];
+            x[i] += dt * v[i];
+        }
+    } else {
+#pragma omp parallel for schedule(static) reduction(| : rebuild) if (n >= kParallelMin)
+        for (std::size_t i = 0; i < n; ++i) {
+            v[i] += (h * im[i]) * f[i];
+            x[i] += dt * v[i];
+            rebuild |= norm2(x[i] - xb[i]) > limit2;
+        }
     }
-    if (list_.needsRebuild(p_)) list_.build(p_);
+    if (rebuild) list_.build(p_);
     time_ += dt_;
-    computeForces();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) v[i] += (h * im[i]) * f[i];
+    forces(true);
     ++steps_;
 }
 
@@ -65,52 +83,87 @@ static inline std::uint8_t updateWetness(std::uint8_t fl, bool liquid, const Liq
     return fl;
 }
 
-template <bool Record, bool Liquid>
-void Dem::pairForces(std::size_t i, Vec3* f, ContactDiagnostics* d, int* coord, double* fmag) {
+// The pairs of particles begin..end-1 with their later neighbours. Everything the loop reads
+// is copied to locals first: the force and history stores could otherwise alias the engine's
+// members, and the compiler would reload them for every contact.
+template <bool Record, bool Liquid, bool FixedStiffness>
+void Dem::pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnostics* d, int* coord,
+                     double* fmag) {
     const Vec3* x = p_.position.data();
     const Vec3* v = p_.velocity.data();
     const double* r = p_.radius.data();
+    const std::uint32_t* offset = list_.offset.data();
     const std::uint32_t* nb = list_.neighbor.data();
-    Vec3* xi = list_.shear.data();
+    Vec3* hist = list_.shear.data();
     std::uint8_t* fl = list_.flags.data();
-    const Vec3 xi_ = x[i], vi = v[i];
-    const double ri = r[i];
-    Vec3 fi{};
-    for (std::uint32_t k = list_.offset[i], end = list_.offset[i + 1]; k < end; ++k) {
-        const std::uint32_t j = nb[k];
-        const Vec3 dx = xi_ - x[j];
-        const double d2 = norm2(dx), rs = ri + r[j];
-        if (d2 >= rs * rs) {
-            if (fl[k]) fl[k] = 0, xi[k] = Vec3{}; // the contact opened: history is dropped
-            continue;
+    const ContactLaw law = law_;
+    const double dt = dt_;
+    const LiquidFractionView liquid = liquid_;
+    for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 xi = x[i], vi = v[i];
+        const double ri = r[i];
+        Vec3 fi{};
+        for (std::uint32_t k = offset[i], kEnd = offset[i + 1]; k < kEnd; ++k) {
+            const std::uint32_t j = nb[k];
+            const Vec3 dx = xi - x[j];
+            const double d2 = norm2(dx), rj = r[j], rs = ri + rj;
+            if (d2 >= rs * rs) {
+                if (fl[k]) fl[k] = 0, hist[k] = Vec3{}; // the contact opened: history is dropped
+                continue;
+            }
+            // One division serves 1/d (the normal), 1/(ri + rj) (rbar) and 1/d^2 (a^2).
+            const double dist = std::sqrt(d2);
+            const double q = 1.0 / (dist * rs);
+            const double invDist = q * rs;
+            const Vec3 n = dx * invDist;
+            const double overlap = rs - dist;
+            const double rbar = ri * rj * (q * dist);
+            const double a2 = intersectionRadius2(ri, rj, d2, invDist * invDist);
+            fl[k] = updateWetness(fl[k], Liquid, liquid,
+                                  Liquid ? contactPoint(xi, n, dist, ri, rj) : xi);
+            double elastic;
+            const Vec3 fij = contactForce<FixedStiffness>(law, n, overlap, rbar, a2, vi - v[j], dt,
+                                                          hist[k], fl[k] & kDry, elastic);
+            fi += fij;
+            f[j] -= fij;
+            if constexpr (Record) {
+                d->elasticEnergy += elastic;
+                d->contacts += 1;
+                d->maxOverlapOverRadius =
+                    std::max(d->maxOverlapOverRadius, overlap / std::min(ri, rj));
+                const double m = norm(fij);
+                coord[i] += 1, coord[j] += 1;
+                fmag[i] += m, fmag[j] += m;
+            }
         }
-        const double dist = std::sqrt(d2);
-        const Vec3 n = dx * (1.0 / dist);
-        const double overlap = rs - dist;
-        const double rbar = ri * r[j] / rs;
-        const double a2 = intersectionRadius2(ri, r[j], d2);
-        fl[k] = updateWetness(fl[k], Liquid, liquid_,
-                              Liquid ? contactPoint(xi_, n, dist, ri, r[j]) : xi_);
-        double elastic;
-        const Vec3 fij =
-            contactForce(law_, n, overlap, rbar, a2, vi - v[j], dt_, xi[k], fl[k] & kDry, elastic);
-        fi += fij;
-        f[j] -= fij;
-        if constexpr (Record) {
-            d->elasticEnergy += elastic;
-            d->contacts += 1;
-            d->maxOverlapOverRadius =
-                std::max(d->maxOverlapOverRadius, overlap / std::min(ri, r[j]));
-            const double m = norm(fij);
-            coord[i] += 1, coord[j] += 1;
-            fmag[i] += m, fmag[j] += m;
+        f[i] += fi;
+    }
+}
+
+void Dem::refreshWallCandidates() {
+    const std::size_t n = p_.size();
+    nearWall_.assign(n, 0);
+    wallsAtRefresh_.clear();
+    const auto& xb = list_.positionsAtBuild();
+    const Vec3* x = xb.size() == n ? xb.data() : p_.position.data();
+    const double skin = list_.skin();
+    for (auto& wall : walls_) {
+        wallsAtRefresh_.push_back({wall.point, wall.normal});
+        for (std::size_t i = 0; i < n; ++i) {
+            // Until the next build a particle moves at most skin/2 (and the wall not at all),
+            // so one farther than r + skin cannot touch it: it has no contact state either.
+            if (dot(x[i] - wall.point, wall.normal) < p_.radius[i] + skin)
+                nearWall_[i] = 1;
+            else if (wall.flags[i])
+                wall.flags[i] = 0, wall.shear[i] = Vec3{};
         }
     }
-    f[i] += fi;
+    wallCandidatesBuild_ = list_.builds();
 }
 
 // Walls, body and external forces: per particle, no sharing between threads.
-template <bool Record> void Dem::finishForces(std::size_t i, ContactDiagnostics* d, double* fmag) {
+template <bool Record>
+void Dem::finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool kick) {
     const Vec3 x = p_.position[i], v = p_.velocity[i];
     const double r = p_.radius[i], m = p_.mass[i];
     Vec3 f = p_.external[i] + m * body.gravity - body.viscousDrag * v;
@@ -119,36 +172,46 @@ template <bool Record> void Dem::finishForces(std::size_t i, ContactDiagnostics*
         const double l = norm(c);
         if (l > 0.0) f += (m * body.centralAcceleration / l) * c;
     }
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        Wall& wall = walls_[w];
-        const double gap = dot(x - wall.point, wall.normal);
-        const double overlap = r - gap;
-        if (overlap <= 0.0) {
-            if (wall.flags[i]) wall.flags[i] = 0, wall.shear[i] = Vec3{};
-            continue;
-        }
-        const Vec3 cp = x - gap * wall.normal;
-        wall.flags[i] = updateWetness(wall.flags[i], liquid_.present(), liquid_, cp);
-        double elastic;
-        const Vec3 fw =
-            contactForce(wallLaw_[w], wall.normal, overlap, r, wallIntersectionRadius2(r, overlap),
-                         v, dt_, wall.shear[i], wall.flags[i] & kDry, elastic);
-        f += fw;
-        if constexpr (Record) {
-            d->elasticEnergy += elastic;
-            d->wallContacts += 1;
-            d->maxOverlapOverRadius = std::max(d->maxOverlapOverRadius, overlap / r);
-            fmag[i] += norm(fw);
+    if (nearWall_[i]) {
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            Wall& wall = walls_[w];
+            const double gap = dot(x - wall.point, wall.normal);
+            const double overlap = r - gap;
+            if (overlap <= 0.0) {
+                if (wall.flags[i]) wall.flags[i] = 0, wall.shear[i] = Vec3{};
+                continue;
+            }
+            const Vec3 cp = x - gap * wall.normal;
+            wall.flags[i] = updateWetness(wall.flags[i], liquid_.present(), liquid_, cp);
+            double elastic;
+            const Vec3 fw = contactForce(wallLaw_[w], wall.normal, overlap, r,
+                                         wallIntersectionRadius2(r, overlap), v, dt_, wall.shear[i],
+                                         wall.flags[i] & kDry, elastic);
+            f += fw;
+            if constexpr (Record) {
+                d->elasticEnergy += elastic;
+                d->wallContacts += 1;
+                d->maxOverlapOverRadius = std::max(d->maxOverlapOverRadius, overlap / r);
+                fmag[i] += norm(fw);
+            }
         }
     }
-    p_.force[i] += f;
+    const Vec3 total = p_.force[i] + f;
+    p_.force[i] = total;
+    if (kick) p_.velocity[i] += (0.5 * dt_ * p_.invMass[i]) * total;
 }
 
-void Dem::computeForces() {
+void Dem::forces(bool kick) {
     const std::size_t n = p_.size();
     if (couplingForces) couplingForces(time_, p_);
     const bool record = recordNext_;
     recordNext_ = false;
+    bool wallsMoved = wallsAtRefresh_.size() != walls_.size();
+    for (std::size_t w = 0; !wallsMoved && w < walls_.size(); ++w)
+        wallsMoved = norm2(walls_[w].point - wallsAtRefresh_[w].first) != 0.0 ||
+                     norm2(walls_[w].normal - wallsAtRefresh_[w].second) != 0.0;
+    if (wallsMoved || wallCandidatesBuild_ != list_.builds() || nearWall_.size() != n)
+        refreshWallCandidates();
     const int maxThreads = omp_get_max_threads();
     if (int(threadForce_.size()) < maxThreads) threadForce_.resize(maxThreads);
     if (record) {
@@ -157,16 +220,21 @@ void Dem::computeForces() {
     }
     std::vector<ContactDiagnostics> partial(record ? maxThreads : 0);
     const bool liquid = liquid_.present();
+    const bool fixed = law_.fixedStiffness >= 0.0;
 
-#pragma omp parallel
+#pragma omp parallel if (n >= kParallelMin)
     {
         const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        // Thread 0 accumulates straight into the force array, the others into their own
-        // buffers, summed below in a fixed order: no atomics, and a result that depends on
-        // the thread count only through the order of one final sum.
-        if (t > 0) threadForce_[t].resize(n);
+        // Thread t takes the particles [n t/nt, n (t+1)/nt): the split depends on nothing but
+        // n and the thread count, so a restart or a rebuild at another moment sums in the same
+        // order. Thread 0 accumulates straight into the force array; thread t > 0 writes only
+        // to particles from its first one on (the list holds j > i), so its buffer is zeroed
+        // and summed from there. Fixed order, no atomics.
+        auto first = [&](int s) { return n * std::size_t(s) / std::size_t(nt); };
+        const std::size_t begin = first(t), end = first(t + 1);
+        if (t > 0 && threadForce_[t].size() < n) threadForce_[t].resize(n);
         Vec3* f = t == 0 ? p_.force.data() : threadForce_[t].data();
-        std::fill(f, f + n, Vec3{});
+        std::fill(f + (t == 0 ? 0 : begin), f + n, Vec3{});
         int* coord = nullptr;
         double* fmag = nullptr;
         ContactDiagnostics* d = nullptr;
@@ -177,26 +245,32 @@ void Dem::computeForces() {
             fmag = threadForceMag_[t].data();
             d = &partial[t];
         }
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            if (record)
-                liquid ? pairForces<true, true>(i, f, d, coord, fmag)
-                       : pairForces<true, false>(i, f, d, coord, fmag);
+        if (record) {
+            if (liquid)
+                fixed ? pairForces<true, true, true>(begin, end, f, d, coord, fmag)
+                      : pairForces<true, true, false>(begin, end, f, d, coord, fmag);
             else
-                liquid ? pairForces<false, true>(i, f, d, coord, fmag)
-                       : pairForces<false, false>(i, f, d, coord, fmag);
+                fixed ? pairForces<true, false, true>(begin, end, f, d, coord, fmag)
+                      : pairForces<true, false, false>(begin, end, f, d, coord, fmag);
+        } else {
+            if (liquid)
+                fixed ? pairForces<false, true, true>(begin, end, f, d, coord, fmag)
+                      : pairForces<false, true, false>(begin, end, f, d, coord, fmag);
+            else
+                fixed ? pairForces<false, false, true>(begin, end, f, d, coord, fmag)
+                      : pairForces<false, false, false>(begin, end, f, d, coord, fmag);
         }
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            for (int s = 1; s < nt; ++s) p_.force[i] += threadForce_[s][i];
+#pragma omp barrier
+        for (std::size_t i = begin; i < end; ++i) {
+            for (int s = 1; s < nt && first(s) <= i; ++s) p_.force[i] += threadForce_[s][i];
             if (record) {
                 for (int s = 1; s < nt; ++s) {
                     threadCoord_[0][i] += threadCoord_[s][i];
                     threadForceMag_[0][i] += threadForceMag_[s][i];
                 }
-                finishForces<true>(i, d, threadForceMag_[0].data());
+                finishForces<true>(i, d, threadForceMag_[0].data(), kick);
             } else {
-                finishForces<false>(i, nullptr, nullptr);
+                finishForces<false>(i, nullptr, nullptr, kick);
             }
         }
     }

@@ -71,12 +71,16 @@ class Dem {
     std::function<void(double time, Particles&)> couplingForces;
 
     // Forces at the current positions and (half-step) velocities; step() calls it.
-    void computeForces();
+    void computeForces() { forces(false); }
 
   private:
-    template <bool Record, bool Liquid>
-    void pairForces(std::size_t i, Vec3* f, ContactDiagnostics* d, int* coord, double* fmag);
-    template <bool Record> void finishForces(std::size_t i, ContactDiagnostics* d, double* fmag);
+    template <bool Record, bool Liquid, bool FixedStiffness>
+    void pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnostics* d, int* coord,
+                    double* fmag);
+    template <bool Record>
+    void finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool kick);
+    void forces(bool kick);
+    void refreshWallCandidates();
 
     Particles p_;
     Material material_;
@@ -93,6 +97,12 @@ class Dem {
     std::vector<std::vector<Vec3>> threadForce_;
     std::vector<std::vector<int>> threadCoord_;
     std::vector<std::vector<double>> threadForceMag_;
+    // Particles that can touch a wall before the next neighbour-list build (those within
+    // r + skin of one at the build): the others skip the wall loop. Refreshed whenever the list
+    // was rebuilt (by anyone) or a wall moved.
+    std::vector<std::uint8_t> nearWall_;
+    long wallCandidatesBuild_ = -1;
+    std::vector<std::pair<Vec3, Vec3>> wallsAtRefresh_;
 };
 
 } // namespace granula

@@ -18,6 +18,9 @@ class NeighborList {
     double skin() const { return skin_; }
 
     bool needsRebuild(const Particles& p) const;
+    // Positions at the last build: a particle farther than skin/2 from its entry calls for a
+    // rebuild (Dem checks it inside its drift loop instead of calling needsRebuild).
+    const std::vector<Vec3>& positionsAtBuild() const { return positionAtBuild_; }
     void build(const Particles& p);
 
     // CSR layout: neighbours of i are neighbor[offset[i] .. offset[i+1]).
