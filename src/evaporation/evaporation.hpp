@@ -1,10 +1,14 @@
 #pragma once
-// Evaporation source, MODEL.md §3 eq. 12, applied only in interface cells (0 < α < 1):
+// Evaporation source, MODEL.md §3 eq. 12, applied at the interface:
 //     α̇_ev = −½ D κ (c_f − c_∞)/ρ_l |∇α|,
 // κ the total curvature (2/R for a sphere). For a sphere ∫|∇α| dV = 4πR², so
 //     dV/dt = −4π R D (c_f − c_∞)/ρ_l  and  R² = R0² − 2 D (c_f − c_∞) t / ρ_l (d²-law).
-// |∇α| of a cell is taken as its PLIC fragment area over the cell volume (the exact cell mean
-// of |∇α| for a sharp interface), so the discrete sink sums to −½ D κ Δc/ρ_l × area. The
+// Discretely, |∇α| dV is split over the faces where α jumps: a face normal to d carries
+// |Δα| Δx², which summed over a surface gives ∫(|n_x| + |n_y| + |n_z|) dA, so each face's share
+// is divided by the local |n|₁ (Youngs normal) to recover the area. The face's sink is taken
+// from the emptier of its two cells that still holds liquid (the outermost liquid, where the
+// surface is), the excess from the other; so a surface lying on cell faces (a full cell beside
+// an empty one) evaporates like any other, where a cell-based PLIC area would stall. The
 // source never adds liquid (κ < 0 or c_f < c_∞ give zero) and never takes a cell below α = 0.
 // Units: D m²/s, c kg/m³, ρ_l kg/m³, α̇ 1/s.
 #include "core/grid.hpp"

@@ -2,6 +2,7 @@
 #include "fluid/fluid_solver.hpp"
 
 #include "core/error.hpp"
+#include "fluid/shapes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,41 +52,7 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
 FluidSolver::~FluidSolver() = default;
 
 void FluidSolver::setSphere(const Vec3& centre, double radius, int subSamples) {
-    const double dx = grid_.dx;
-    const double halfDiag = 0.5 * std::sqrt(3.0) * dx;
-    for (int k = 0; k < grid_.nz; ++k)
-        for (int j = 0; j < grid_.ny; ++j)
-            for (int i = 0; i < grid_.nx; ++i) {
-                const Vec3 xc = grid_.cellCentre(i, j, k);
-                const double r = norm(xc - centre);
-                double a;
-                if (r + halfDiag <= radius)
-                    a = 1.0;
-                else if (r - halfDiag >= radius)
-                    a = 0.0;
-                else {
-                    // Sub-cells, each cut exactly by the tangent plane at its centre.
-                    const double h = dx / subSamples;
-                    double sum = 0;
-                    for (int c = 0; c < subSamples; ++c)
-                        for (int b = 0; b < subSamples; ++b)
-                            for (int q = 0; q < subSamples; ++q) {
-                                const Vec3 o = grid_.origin +
-                                               Vec3(i * dx + q * h, j * dx + b * h, k * dx + c * h);
-                                const Vec3 mid = o + Vec3(0.5 * h, 0.5 * h, 0.5 * h) - centre;
-                                const double l = norm(mid);
-                                if (l == 0) {
-                                    sum += 1;
-                                    continue;
-                                }
-                                const Vec3 nIn = -mid / l; // into the liquid
-                                const InterfacePlane pl{nIn, dot(nIn, centre + (mid / l) * radius)};
-                                sum += cutVolumeFraction(pl, o, h);
-                            }
-                    a = sum / (double(subSamples) * subSamples * subSamples);
-                }
-                alpha_[grid_.index(i, j, k)] = a;
-            }
+    fillSphere(grid_, centre, radius, alpha_, subSamples);
     interfaceChanged();
 }
 

@@ -68,9 +68,8 @@ class FluidSolver {
     FluidSolver(const Grid& grid, const FluidProperties& props, const FluidOptions& options);
     ~FluidSolver();
 
-    // Initial liquid fraction: exact cut volumes of a sphere (sub-sampled, then PLIC-exact
-    // cells are not needed: 0 <= α <= 1 anywhere), or set alpha() directly and call
-    // interfaceChanged().
+    // Initial liquid fraction of a sphere (see shapes.hpp), or set alphaMutable() directly and
+    // call interfaceChanged().
     void setSphere(const Vec3& centre, double radius, int subSamples = 8);
     std::vector<double>& alphaMutable() { return alpha_; }
     void interfaceChanged(); // recompute ρ, η, κ after an outside change of α

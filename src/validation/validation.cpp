@@ -13,6 +13,10 @@ const std::vector<Validation>& validations() {
         {"static-drop",
          "fluid: drop at rest, parasitic currents, Laplace jump and volume (30^3 to 120^3)",
          validateStaticDrop},
+        {"deformation", "fluid: VoF advection of a sphere in LeVeque's 3-D deformation field",
+         validateDeformation},
+        {"d2-law", "evaporation (eq. 12): a drying drop follows the d2-law and stays spherical",
+         validateD2Law},
     };
     return v;
 }

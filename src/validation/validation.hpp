@@ -35,5 +35,7 @@ Check makeCheck(std::string name, double measured, double tolerance, std::string
 // Each validation lives in its own file.
 std::vector<Check> validateDem(const ValidationOptions& o);
 std::vector<Check> validateStaticDrop(const ValidationOptions& o);
+std::vector<Check> validateDeformation(const ValidationOptions& o);
+std::vector<Check> validateD2Law(const ValidationOptions& o);
 
 } // namespace granula
