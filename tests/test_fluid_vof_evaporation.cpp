@@ -77,3 +77,7 @@ TEST(Evaporation, NeverAddsLiquidAndKeepsAlphaInRange) {
     applyEvaporation(g, alpha, kappa, has, p, 1.0);
     EXPECT_EQ(alpha, before);
 }
+
+TEST(FluidOscillatingDrop, ReducedFrequencyMatchesLamb) {
+    expectAllPass(validateOscillatingDrop({scratch("granula_test_oscillating"), true}));
+}

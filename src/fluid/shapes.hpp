@@ -12,3 +12,14 @@ void fillSphere(const Grid& g, const Vec3& centre, double radius, std::vector<do
                 int subSamples = 8);
 
 } // namespace granula
+
+#include <functional>
+
+namespace granula {
+
+// The same for any shape given as a level set phi (phi < 0 inside the liquid, |∇phi| ~ 1 near
+// the surface): each sub-cell is cut by the plane phi + ∇phi·(x − x_sub) = 0.
+void fillLevelSet(const Grid& g, const std::function<double(const Vec3&)>& phi,
+                  std::vector<double>& alpha, int subSamples = 8);
+
+} // namespace granula

@@ -17,6 +17,8 @@ const std::vector<Validation>& validations() {
          validateDeformation},
         {"d2-law", "evaporation (eq. 12): a drying drop follows the d2-law and stays spherical",
          validateD2Law},
+        {"oscillating-drop", "fluid: mode-2 drop oscillation against Lamb's frequency and damping",
+         validateOscillatingDrop},
     };
     return v;
 }

@@ -37,5 +37,6 @@ std::vector<Check> validateDem(const ValidationOptions& o);
 std::vector<Check> validateStaticDrop(const ValidationOptions& o);
 std::vector<Check> validateDeformation(const ValidationOptions& o);
 std::vector<Check> validateD2Law(const ValidationOptions& o);
+std::vector<Check> validateOscillatingDrop(const ValidationOptions& o);
 
 } // namespace granula
