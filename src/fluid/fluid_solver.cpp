@@ -43,8 +43,7 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
         for (int c = 0; c < 3; ++c) {
             int m[3] = {n[0], n[1], n[2]};
             if (!periodic_[c]) m[c] -= 1;
-            viscousSolver_[c] =
-                std::make_unique<StructSolver>(m[0], m[1], m[2], periodic_, Preconditioner::Jacobi);
+            viscousSolver_[c] = std::make_unique<JacobiCg>(m[0], m[1], m[2], periodic_);
         }
     interfaceChanged();
 }
@@ -181,7 +180,7 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
     work_.fillGhosts(opt_.boundaries);
     const double dx2 = grid_.dx * grid_.dx;
     for (int c = 0; c < 3; ++c) {
-        StructSolver& S = *viscousSolver_[c];
+        JacobiCg& S = *viscousSolver_[c];
         const int* ec = unitOffset[c];
         int m[3] = {n[0], n[1], n[2]};
         const int shift = periodic_[c] ? 0 : 1;

@@ -8,8 +8,8 @@
 //   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
 //   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection;
 //   3. implicit viscosity (2η ∂_c u_c along its own axis, η ∂_d u_c across), one SPD Helmholtz
-//      solve per component: unconditionally stable (amplification (1+λ)/(1+2λ) for the
-//      explicit remainder), so viscosity does not limit Δt;
+//      solve per component (diagonally preconditioned CG): unconditionally stable (amplification
+//      (1+λ)/(1+2λ) for the explicit remainder), so viscosity does not limit Δt;
 //   4. projection: ∇·(Δt/ρ_f ∇p) = ∇·u** + ∇·(Δt/ρ_f σκ_f ∇_f α), then
 //      u = u** + Δt/ρ_f (σκ_f ∇_f α − ∇_f p): surface tension enters every face exactly like
 //      the pressure gradient (balanced force), so a drop with constant κ stays at rest with
@@ -18,6 +18,7 @@
 #include "core/grid.hpp"
 #include "fluid/curvature.hpp"
 #include "fluid/face_field.hpp"
+#include "fluid/jacobi_cg.hpp"
 #include "fluid/plic.hpp"
 #include "fluid/struct_solver.hpp"
 #include "fluid/vof_advection.hpp"
@@ -137,7 +138,7 @@ class FluidSolver {
     std::vector<Vec3> force_;
     VofAdvection vof_;
     std::unique_ptr<StructSolver> pressureSolver_;
-    std::array<std::unique_ptr<StructSolver>, 3> viscousSolver_;
+    std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;
     StencilSystem system_;
     std::vector<double> rhs_, x_;
     double time_ = 0;
