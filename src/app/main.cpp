@@ -1,6 +1,9 @@
 // granula: the command line. Each subcommand is a thin layer over the library.
+#include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
+#include "app/sweep.hpp"
 #include "core/error.hpp"
+#include "io/vtu_reader.hpp"
 #include "validation/validation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -11,6 +14,29 @@
 #include <fstream>
 
 using namespace granula;
+
+// Measures the granule of a snapshot (the run's last one by default) into the run directory.
+static int analyzeRun(const std::filesystem::path& dir, std::filesystem::path snapshot) {
+    if (snapshot.empty()) {
+        for (const auto& e : std::filesystem::directory_iterator(dir / "vtk"))
+            if (e.path().extension() == ".vtu" &&
+                e.path().filename().string().rfind("particles_", 0) == 0 &&
+                (snapshot.empty() || e.path().filename() > snapshot.filename()))
+                snapshot = e.path();
+        if (snapshot.empty())
+            throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
+    }
+    const auto s = readParticlesVtu(snapshot);
+    const auto m = writeGranuleReport(dir, s.position, s.radius, RunFacts{});
+    fmt::print("{}: {} particles, granule of {} ({} strays)\n", snapshot.string(), m.particles,
+               m.granule, m.strays);
+    fmt::print("packing density {:.4f} in the hull, {:.4f} in the sphere of the hull's volume; "
+               "outer radius {:.4g} m, radius of gyration {:.4g} m, mean coordination {:.3f}\n",
+               m.packingDensityHull, m.packingDensityEquivalentSphere, m.outerRadius,
+               m.radiusOfGyration, m.meanCoordination);
+    fmt::print("wrote granule.json, radial_profile.csv, cross_section.png in {}\n", dir.string());
+    return 0;
+}
 
 static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
     return std::filesystem::path("runs") / caseFile.stem();
@@ -33,6 +59,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     run->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
 
+    bool restart = false;
+    run->add_flag("--restart", restart,
+                  "continue the run in the output directory from its checkpoint (CASE may be the "
+                  "directory's case.toml)");
+
     auto* info = app.add_subcommand("info", "print the resolved case and derived quantities");
     info->add_option("CASE", caseFile, "case file (TOML)")->required()->check(CLI::ExistingFile);
     info->add_option("--set", overrides, "override a case key: --set key=value (repeatable)");
@@ -44,7 +75,35 @@ int main(int argc, char** argv) {
     validate->add_option("-o,--output", outDir, "output directory (default: runs/validate_NAME)");
     validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
 
+    auto* analyze = app.add_subcommand("analyze", "measure the granule of a run's snapshot");
+    std::string runDir, snapshot;
+    analyze->add_option("RUN_DIR", runDir, "a run's output directory")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    analyze
+        ->add_option("--snapshot", snapshot, "a particle .vtu (default: the run's last snapshot)")
+        ->check(CLI::ExistingFile);
+
+    auto* sweep = app.add_subcommand("sweep", "run a parameter study");
+    std::string studyFile;
+    int jobs = 1;
+    bool emitSlurm = false, collect = false;
+    sweep->add_option("STUDY", studyFile, "study file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sweep->add_option("-o,--output", outDir, "output directory (default: runs/STUDY_NAME)");
+    sweep->add_option("-j,--jobs", jobs, "runs at once on this machine (threads are divided)")
+        ->check(CLI::Range(1, 256));
+    sweep->add_option("--threads", threads, "threads in all (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    std::string emit;
+    sweep->add_option("--emit", emit, "write a job script instead of running: slurm")
+        ->check(CLI::IsMember({"slurm"}));
+    sweep->add_flag("--collect", collect,
+                    "only gather finished runs into results.csv, figures, REPORT.md");
+
     CLI11_PARSE(app, argc, argv);
+    emitSlurm = emit == "slurm";
     if (threads > 0) omp_set_num_threads(threads);
 
     try {
@@ -58,9 +117,12 @@ int main(int argc, char** argv) {
                 return 0;
             }
             RunOptions o;
-            o.outputDir = outDir.empty() ? defaultOutput(caseFile) : std::filesystem::path(outDir);
+            o.outputDir = outDir.empty() ? (restart ? std::filesystem::path(caseFile).parent_path()
+                                                    : defaultOutput(caseFile))
+                                         : std::filesystem::path(outDir);
             o.threads = threads;
             o.overrides = overrides;
+            o.restart = restart;
             std::filesystem::create_directories(o.outputDir);
             {
                 std::ofstream resolved(o.outputDir / "case.toml");
@@ -69,6 +131,19 @@ int main(int argc, char** argv) {
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
             return type->run(c, o);
+        }
+        if (*analyze) return analyzeRun(runDir, snapshot);
+        if (*sweep) {
+            const Study st = readStudy(studyFile);
+            SweepOptions so;
+            so.outputDir = outDir.empty() ? std::filesystem::path("runs") /
+                                                std::filesystem::path(studyFile).stem()
+                                          : std::filesystem::path(outDir);
+            so.jobs = jobs;
+            so.threads = threads;
+            so.emitSlurm = emitSlurm;
+            so.collectOnly = collect;
+            return runSweep(st, so);
         }
         if (*validate) {
             std::vector<const Validation*> todo;

@@ -1,10 +1,14 @@
 // `simulation.type = "dem"`: particles only, as in the default cluster-collapse case.
+#include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/history.hpp"
 #include "io/particle_output.hpp"
 #include "io/progress.hpp"
 #include "particles/dem_case.hpp"
+#include "particles/dem_checkpoint.hpp"
 #include "particles/insertion.hpp"
 
 #include <fmt/format.h>
@@ -27,10 +31,7 @@ void infoDemCase(const Case& c) {
     const Material m = readMaterial(c);
     const double r = c.real("particles.radius");
     const double R = 0.5 * c.real("insertion.diameter");
-    const std::size_t n = c.has("insertion.count") ? std::size_t(c.integer("insertion.count"))
-                          : c.has("insertion.solid_fraction")
-                              ? particleCountFor(R, r, c.real("insertion.solid_fraction"))
-                              : 0;
+    const std::size_t n = caseParticleCount(c);
     const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double tR = m.rayleighTime(r);
     const double dt = demTimeStep(c, m, r);
@@ -66,9 +67,30 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const bool vtk = c.boolean("output.vtk");
     std::filesystem::create_directories(o.outputDir);
     ParticleSnapshots snaps(o.outputDir);
-    HistoryCsv history(o.outputDir / "history.csv",
-                       {"time", "kinetic_energy", "elastic_energy", "contacts", "mean_coordination",
-                        "max_overlap_over_r"});
+    const std::vector<std::string> columns = {
+        "time",     "kinetic_energy",    "elastic_energy",
+        "contacts", "mean_coordination", "max_overlap_over_r"};
+    double nextOut = outEvery, nextHist = histEvery;
+    const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    if (o.restart) {
+        const CheckpointReader r(checkpointFile);
+        restoreDem(r, dem);
+        nextOut = r.value<double>("run.next_output");
+        nextHist = r.value<double>("run.next_history");
+        snaps.resume(dem.time());
+        fmt::print("restarted from {} at t = {:.6e} s, step {}\n", checkpointFile.string(),
+                   dem.time(), dem.steps());
+    }
+    HistoryCsv history = o.restart
+                             ? HistoryCsv::resume(o.outputDir / "history.csv", columns, dem.time())
+                             : HistoryCsv(o.outputDir / "history.csv", columns);
+    auto checkpoint = [&] {
+        CheckpointWriter w(checkpointFile);
+        saveDem(w, dem);
+        w.value("run.next_output", nextOut);
+        w.value("run.next_history", nextHist);
+        w.commit();
+    };
 
     // The state at the last record that passed the checks: written if the run blows up.
     std::vector<Vec3> goodX = dem.particles().position, goodV = dem.particles().velocity;
@@ -102,16 +124,25 @@ int runDemCase(const Case& c, const RunOptions& o) {
         if (snapshot && vtk) snaps.write(dem, d);
     };
 
-    // Record the initial state.
-    dem.recordNextForces();
-    dem.computeForces();
-    record(true);
+    if (!o.restart) { // record the initial state
+        dem.recordNextForces();
+        dem.computeForces();
+        record(true);
+    }
 
     Progress progress(endTime);
-    double nextOut = outEvery, nextHist = histEvery;
+    const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
+    double lastCheckpoint = 0.0;
+    installStopHandler();
     const long totalSteps = long(std::ceil(endTime / s.dt - 1e-9));
-    long lastSteps = 0;
+    long lastSteps = dem.steps();
     double lastWall = 0.0;
+    // Where a central pull stops inside the run, the two phases are timed apart (the benchmark
+    // against LIGGGHTS times the phase after the pull).
+    const double pullEnd = dem.body.centralPullEnd;
+    const bool timePhases = dem.body.centralAcceleration != 0.0 && pullEnd < endTime;
+    long pullSteps = -1;
+    double pullWall = 0.0;
     while (dem.steps() < totalSteps) {
         const double tEnd = (dem.steps() + 1) * s.dt;
         const bool last = dem.steps() + 1 == totalSteps;
@@ -119,6 +150,8 @@ int runDemCase(const Case& c, const RunOptions& o) {
         const bool hist = tEnd >= nextHist * (1 - 1e-12) || out;
         if (hist) dem.recordNextForces();
         dem.step();
+        if (timePhases && pullSteps < 0 && dem.time() >= pullEnd * (1 - 1e-12))
+            pullSteps = dem.steps(), pullWall = progress.elapsed();
         if (hist) {
             record(out);
             while (nextHist <= dem.time() * (1 + 1e-12)) nextHist += histEvery;
@@ -132,18 +165,37 @@ int runDemCase(const Case& c, const RunOptions& o) {
                                 last);
             }
             lastSteps = dem.steps(), lastWall = wall;
+            if (wall - lastCheckpoint > checkpointEvery) checkpoint(), lastCheckpoint = wall;
+        }
+        if (stopRequested()) {
+            checkpoint();
+            progress.finish();
+            fmt::print("stopped at t = {:.6e} s; continue with: granula run {} --restart\n",
+                       dem.time(), (o.outputDir / "case.toml").string());
+            return 130;
         }
     }
     progress.finish();
+    checkpoint();
     const double wall = progress.elapsed();
     const auto& d = dem.diagnostics();
     fmt::print("done: {} steps of {} particles in {} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",
                dem.steps(), n, formatDuration(wall), dem.steps() / wall,
                dem.steps() * double(n) / wall);
+    if (pullSteps > 0 && dem.steps() > pullSteps && wall > pullWall)
+        fmt::print("phases: pull {} steps {:.4g} particle-steps/s; after the pull {} steps in "
+                   "{:.3f} s, {:.4g} particle-steps/s\n",
+                   pullSteps, pullSteps * double(n) / pullWall, dem.steps() - pullSteps,
+                   wall - pullWall, (dem.steps() - pullSteps) * double(n) / (wall - pullWall));
     fmt::print("final state: {} contacts, mean coordination {:.3f}, max overlap {:.3f} r, "
                "kinetic energy {:.3e} J, {} neighbour-list builds\n",
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
                dem.neighbors().builds());
+    const auto g = writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
+                                      RunFacts{dem.time(), wall, std::nullopt});
+    fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
+               "{:.4g} m\n",
+               g.granule, g.strays, g.packingDensityHull, g.outerRadius);
     fmt::print("output: {}\n", o.outputDir.string());
     return 0;
 }
