@@ -10,18 +10,15 @@ const std::vector<Validation>& validations() {
     static const std::vector<Validation> v = {
         {"dem", "DEM contact law: Hertz time, restitution, cohesive equilibrium, friction",
          validateDem},
-<<<<<<< HEAD
         {"capillary-energy",
          "capillary force, paper 3.1: final speed after passing a flat surface, every surface mode",
          validateCapillaryEnergy},
         {"capillary-pinning",
          "capillary force with drag, paper 3.2: pinned at r cos(Theta) or ejected, every mode",
          validateCapillaryPinning},
-=======
         {"static-drop",
          "fluid: drop at rest, parasitic currents, Laplace jump and volume (30^3 to 120^3)",
          validateStaticDrop},
->>>>>>> main
     };
     return v;
 }
