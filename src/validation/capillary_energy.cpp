@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <numeric>
 
 namespace granula {
 
@@ -63,30 +64,34 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
         if (w < 0.0) e.nearThreshold = std::abs(e.v0 / std::sqrt(-2.0 * w / m) - 1.0) < 0.05;
     }
 
-    // Time-step convergence of the passage error: the largest error over a set of runs at
-    // each step (one run alone converges unevenly: where the steps fall on the kink of the
-    // force at h = -r decides its error), for the analytic plane and PLIC on the tilted one.
+    // Time-step convergence of the passage error: the mean error over a set of runs, each
+    // started at several shifts of a fraction of a step (one run alone converges unevenly:
+    // where the steps fall on the square-root onset of the force at |h| = r decides its
+    // error), for the analytic plane and PLIC on the tilted one.
     const std::vector<double> scales = {25, 50, 100, 200, 400};
     const std::vector<double> convTheta = {0, 60, 120, 150, 180}, convSpeed = {1, 3, 5};
     const std::vector<std::size_t> convSurface = {0, surfaces.size() - 1};
-    const std::size_t perScale = convTheta.size() * convSpeed.size();
+    constexpr int shifts = 4;
+    const std::size_t perScale = convTheta.size() * convSpeed.size() * shifts;
     std::vector<double> convError(convSurface.size() * scales.size() * perScale),
         convDt(scales.size());
 #pragma omp parallel for schedule(dynamic)
     for (std::size_t i = 0; i < convError.size(); ++i) {
         const std::size_t run = i % perScale, k = (i / perScale) % scales.size();
         const SurfaceCase& s = surfaces[convSurface[i / (perScale * scales.size())]];
-        const double th = convTheta[run / convSpeed.size()], v0 = convSpeed[run % convSpeed.size()];
+        const double shift = double(run % shifts) / shifts;
+        const std::size_t tv = run / shifts;
+        const double th = convTheta[tv / convSpeed.size()], v0 = convSpeed[tv % convSpeed.size()];
         const auto law = CapillaryLawParams::from(sigma, th * std::numbers::pi / 180.0);
-        const auto res = runPassage(s, law, v0, 0.0, scales[k]);
+        const auto res = runPassage(s, law, v0, 0.0, scales[k], shift);
         if (v0 == convSpeed.front()) convDt[k] = res.dt;
         convError[i] =
             std::abs(res.finalSpeed / passageFinalSpeed(v0, passageWork(law, r), m) - 1.0);
     }
-    auto maxError = [&](std::size_t surf, std::size_t k) {
+    auto meanError = [&](std::size_t surf, std::size_t k) {
         const auto first =
             convError.begin() + std::ptrdiff_t((surf * scales.size() + k) * perScale);
-        return *std::max_element(first, first + std::ptrdiff_t(perScale));
+        return std::accumulate(first, first + std::ptrdiff_t(perScale), 0.0) / double(perScale);
     };
     omp_set_max_active_levels(levels);
 
@@ -98,11 +103,11 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
                            e.result.passed ? "passed" : "repelled");
     csv.close();
     std::ofstream cc(o.outputDir / "capillary_energy_convergence.csv");
-    cc << "surface_mode,dt_v0_1,steps_per_scale,max_abs_rel_error\n";
+    cc << "surface_mode,dt_v0_1,steps_per_scale,mean_abs_rel_error\n";
     for (std::size_t c = 0; c < convSurface.size(); ++c)
         for (std::size_t k = 0; k < scales.size(); ++k)
             cc << fmt::format("{},{:.6e},{:g},{:.6e}\n", surfaces[convSurface[c]].label, convDt[k],
-                              scales[k], maxError(c, k));
+                              scales[k], meanError(c, k));
     cc.close();
 
     std::vector<Check> checks;
@@ -136,15 +141,15 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
         int rises = 0;
         std::string list;
         for (std::size_t k = 0; k < scales.size(); ++k) {
-            if (k && maxError(c, k) >= maxError(c, k - 1)) ++rises;
-            list += fmt::format("{}{:.1e}", k ? " " : "", maxError(c, k));
+            if (k && meanError(c, k) >= meanError(c, k - 1)) ++rises;
+            list += fmt::format("{}{:.1e}", k ? " " : "", meanError(c, k));
         }
-        const double order = std::log2(maxError(c, 0) / maxError(c, scales.size() - 1)) /
+        const double order = std::log2(meanError(c, 0) / meanError(c, scales.size() - 1)) /
                              std::log2(scales.back() / scales.front());
-        checks.push_back(
-            makeCheck(surfaces[convSurface[c]].label + ": passage error falls with dt", rises, 0.0,
-                      fmt::format("max error of {} runs {} for dt = scale/{:g}..{:g}; order {:.2f}",
-                                  perScale, list, scales.front(), scales.back(), order)));
+        checks.push_back(makeCheck(
+            surfaces[convSurface[c]].label + ": passage error falls with dt", rises, 0.0,
+            fmt::format("mean error of {} runs {} for dt = scale/{:g}..{:g}; order {:.2f}",
+                        perScale, list, scales.front(), scales.back(), order)));
     }
     const double ratio = paperPrintedPassageWork(sigma, r, 1.0) /
                          passageWork(CapillaryLawParams::from(sigma, 0.0), r);
@@ -154,9 +159,9 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
                paperPrintedPassageWork(sigma, r, 1.0), 100.0 * (ratio - 1.0));
 
     plot("plot_capillary_energy.py",
-                  {(o.outputDir / "capillary_energy.csv").string(),
-                   (o.outputDir / "capillary_energy.png").string(), fmt::format("{:.10g}", r),
-                   fmt::format("{:.10g}", kCapillaryDensity), fmt::format("{:.10g}", sigma)});
+         {(o.outputDir / "capillary_energy.csv").string(),
+          (o.outputDir / "capillary_energy.png").string(), fmt::format("{:.10g}", r),
+          fmt::format("{:.10g}", kCapillaryDensity), fmt::format("{:.10g}", sigma)});
     return checks;
 }
 

@@ -129,10 +129,9 @@ std::vector<Check> validateCapillaryPinning(const ValidationOptions& o) {
                                                mismatch, mismatch - mismatchFar)));
     }
 
-    plot("plot_capillary_pinning.py",
-                  {(o.outputDir / "capillary_pinning_traj.csv").string(),
-                   (o.outputDir / "capillary_pinning.csv").string(),
-                   (o.outputDir / "capillary_pinning.png").string()});
+    plot("plot_capillary_pinning.py", {(o.outputDir / "capillary_pinning_traj.csv").string(),
+                                       (o.outputDir / "capillary_pinning.csv").string(),
+                                       (o.outputDir / "capillary_pinning.png").string()});
     return checks;
 }
 

@@ -99,14 +99,15 @@ struct OneParticle {
 } // namespace
 
 PassageResult runPassage(const SurfaceCase& s, const CapillaryLawParams& law, double v0, double dt,
-                         double stepsPerScale) {
+                         double stepsPerScale, double startShift) {
     const double r = kCapillaryRadius;
     CouplingParams c;
     c.law = law;
     PassageResult out;
     out.dt =
         dt > 0 ? dt : std::min(2.0 * r / v0, capillaryTime(law.surfaceTension)) / stepsPerScale;
-    OneParticle one(s, c, s.point - 2.0 * r * s.normal, v0 * s.normal, out.dt);
+    OneParticle one(s, c, s.point - (2.0 * r + startShift * v0 * out.dt) * s.normal, v0 * s.normal,
+                    out.dt);
     const long maxSteps = long(2e7);
     for (; out.steps < maxSteps; ++out.steps) {
         one.dem->step();

@@ -54,9 +54,10 @@ struct PassageResult {
     double dt = 0.0;
     long steps = 0;
 };
-// dt = 0: the default step, min(2 r / v0, capillaryTime) / stepsPerScale.
+// dt = 0: the default step, min(2 r / v0, capillaryTime) / stepsPerScale. startShift (a
+// fraction of v0 dt) moves the start further out, which changes only where the steps fall.
 PassageResult runPassage(const SurfaceCase& s, const CapillaryLawParams& law, double v0,
-                         double dt = 0.0, double stepsPerScale = 200.0);
+                         double dt = 0.0, double stepsPerScale = 200.0, double startShift = 0.0);
 
 // §3.2: released at rest with the centre on the surface, drag on both sides at eta.
 struct PinningResult {
