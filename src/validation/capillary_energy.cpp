@@ -69,9 +69,12 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
     // where the steps fall on the square-root onset of the force at |h| = r decides its
     // error), for the analytic plane and PLIC on the tilted one.
     const std::vector<double> scales = {25, 50, 100, 200, 400};
-    const std::vector<double> convTheta = {0, 60, 120, 150, 180}, convSpeed = {1, 3, 5};
+    const std::vector<double> convTheta =
+        o.reduced ? std::vector<double>{60, 150} : std::vector<double>{0, 60, 120, 150, 180};
+    const std::vector<double> convSpeed =
+        o.reduced ? std::vector<double>{1, 4} : std::vector<double>{1, 3, 5};
     const std::vector<std::size_t> convSurface = {0, surfaces.size() - 1};
-    constexpr int shifts = 4;
+    const int shifts = o.reduced ? 2 : 4;
     const std::size_t perScale = convTheta.size() * convSpeed.size() * shifts;
     std::vector<double> convError(convSurface.size() * scales.size() * perScale),
         convDt(scales.size());

@@ -4,6 +4,8 @@
 #include "particles/dem.hpp"
 #include "validation/dem_scenarios.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -71,8 +73,18 @@ double capillaryTime(double sigma) {
 
 namespace {
 
+// One particle is far too little work to share: a parallel region costs microseconds, more
+// than the step. The engine's regions then run on the calling thread alone (the setting is
+// the calling thread's own, so runs can still go side by side on several threads).
+struct SingleThreaded {
+    int previous = omp_get_max_threads();
+    SingleThreaded() { omp_set_num_threads(1); }
+    ~SingleThreaded() { omp_set_num_threads(previous); }
+};
+
 // A DEM engine holding the one particle, its forces from the coupling hook.
 struct OneParticle {
+    SingleThreaded single;
     ParticleSurfaceCoupling coupling;
     std::unique_ptr<Dem> dem;
 

@@ -1,0 +1,469 @@
+// The capillary particle-surface model (MODEL.md §2) against analytic and independent
+// references: the force law and its integrals, the three surface representations on flat
+// alpha fields built here by exact integration, the forces of the coupling, and reduced
+// versions of the paper's validations §3.1 and §3.2 against a 1-D equation of motion written
+// here.
+#include "core/case_file.hpp"
+#include "coupling/capillary_force.hpp"
+#include "coupling/coupling_case.hpp"
+#include "coupling/drag.hpp"
+#include "coupling/grid_transfer.hpp"
+#include "coupling/interface_normal.hpp"
+#include "coupling/pressure_force.hpp"
+#include "validation/capillary_scenarios.hpp"
+#include "validation/validation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+using namespace granula;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+const double r = kCapillaryRadius, sigma = kCapillarySigma;
+
+double rad(double deg) {
+    return deg * pi / 180.0;
+}
+
+// Eq. 18 as printed, in omega (capillary_force.hpp uses an algebraic rewrite).
+double eq18(double h, double theta) {
+    if (std::abs(h) >= r) return 0.0;
+    const double omega = std::acos(-h / r);
+    return 2 * pi * r * sigma * std::sin(omega) * std::sin(omega + theta);
+}
+
+// Integral of F over [-r, r] with h = -r cos(phi), which removes the square-root ends.
+template <class F> double passageIntegral(F f) {
+    const int n = 20000;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double phi = (i + 0.5) * pi / n;
+        sum += f(-r * std::cos(phi)) * r * std::sin(phi);
+    }
+    return sum * pi / n;
+}
+
+// Liquid fraction of the cell [lo, lo + dx]^3 for the liquid {n.x > c} with n_y = 0, by exact
+// integration of the piecewise-linear column height over x (independent of src/fluid/plic).
+double exactFraction(const Vec3& n, double c, const Vec3& lo, double dx) {
+    // Fraction of the column at x that is liquid: (z_top - max(z_lo, z_i(x))) / dx, where the
+    // interface z_i(x) = (c - n_x x) / n_z (n_z > 0: the liquid is above it).
+    auto column = [&](double x) {
+        const double zi = (c - n.x * x) / n.z;
+        return std::clamp((lo.z + dx - zi) / dx, 0.0, 1.0);
+    };
+    // Breakpoints where the clamp switches: the integrand is linear between them.
+    std::vector<double> xs = {lo.x, lo.x + dx};
+    if (n.x != 0.0)
+        for (double z : {lo.z, lo.z + dx}) {
+            const double x = (c - n.z * z) / n.x;
+            if (x > lo.x && x < lo.x + dx) xs.push_back(x);
+        }
+    std::sort(xs.begin(), xs.end());
+    double sum = 0.0;
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+        sum += 0.5 * (column(xs[i]) + column(xs[i + 1])) * (xs[i + 1] - xs[i]);
+    return sum / dx;
+}
+
+struct FlatField {
+    Grid g;
+    std::vector<double> alpha;
+    Vec3 n, point;
+    double h(const Vec3& x) const { return dot(x - point, n); }
+};
+
+FlatField flatField(double tiltDeg, double zCross, int cells = 10) {
+    FlatField f;
+    f.g.nx = f.g.ny = f.g.nz = cells;
+    f.g.dx = kCapillaryGridSpacing;
+    f.n = Vec3(std::sin(rad(tiltDeg)), 0, std::cos(rad(tiltDeg)));
+    f.point = Vec3(5.3 * f.g.dx, 5.6 * f.g.dx, zCross);
+    f.alpha.resize(f.g.cells());
+    for (int k = 0; k < cells; ++k)
+        for (int j = 0; j < cells; ++j)
+            for (int i = 0; i < cells; ++i)
+                f.alpha[f.g.index(i, j, k)] = exactFraction(
+                    f.n, dot(f.n, f.point), Vec3(i * f.g.dx, j * f.g.dx, k * f.g.dx), f.g.dx);
+    return f;
+}
+
+// Independent 1-D reference of §3.1: m s'' = F(s) by RK4 from s = -2r at v0 until |s| > 2r.
+double passageReference(double theta, double v0) {
+    const double m = capillaryParticleMass(), dt = 2 * r / v0 / 20000;
+    double s = -2 * r, v = v0;
+    auto a = [&](double x) { return eq18(x, theta) / m; };
+    while (std::abs(s) <= 2 * r + 1e-15) {
+        const double k1 = v, l1 = a(s);
+        const double k2 = v + 0.5 * dt * l1, l2 = a(s + 0.5 * dt * k1);
+        const double k3 = v + 0.5 * dt * l2, l3 = a(s + 0.5 * dt * k2);
+        const double k4 = v + dt * l3, l4 = a(s + dt * k3);
+        s += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+        v += dt / 6 * (l1 + 2 * l2 + 2 * l3 + l4);
+    }
+    return std::abs(v) * (s > 0 ? 1 : -1); // negative: turned back
+}
+
+// Independent 1-D reference of §3.2: m h'' = F(h) - 6 pi eta r h', semi-implicit (symplectic)
+// Euler on a fine step, from rest at h = 0; returns h at rest, or +-r when it leaves.
+struct Pin1D {
+    bool ejected;
+    double h;
+};
+Pin1D pinningReference1D(double theta, double eta) {
+    const double m = capillaryParticleMass(), c = 6 * pi * eta * r;
+    const double dt = capillaryTime() / 20000;
+    double h = 0, v = 0;
+    for (long i = 0; i < 200L * 20000; ++i) {
+        v += dt * (eq18(h, theta) - c * v) / m;
+        h += dt * v;
+        if (std::abs(h) >= r) return {true, h};
+        if (i > 1000 && std::abs(v) < 1e-6 && std::abs(eq18(h, theta)) < 1e-5 * 2 * pi * r * sigma)
+            return {false, h};
+    }
+    return {false, h};
+}
+
+} // namespace
+
+// ---- the force law ------------------------------------------------------------------------
+
+TEST(CapillaryForce, EqualsEquation18AndVanishesOutsideTheSurface) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.2, 1.2), t(0, pi);
+    for (int i = 0; i < 2000; ++i) {
+        const double h = u(rng) * r, theta = t(rng);
+        const auto law = CapillaryLawParams::from(sigma, theta);
+        EXPECT_NEAR(capillaryForce(law, h, r), eq18(h, theta), 1e-12 * 2 * pi * r * sigma);
+    }
+    const auto law = CapillaryLawParams::from(sigma, rad(40));
+    EXPECT_EQ(capillaryForce(law, r, r), 0.0);
+    EXPECT_EQ(capillaryForce(law, -r, r), 0.0);
+    EXPECT_EQ(capillaryForce(law, 1.5 * r, r), 0.0);
+    // A wetting particle touching from the gas is pulled in: F along +n.
+    EXPECT_GT(capillaryForce(CapillaryLawParams::from(sigma, 0.0), -0.9 * r, r), 0.0);
+}
+
+TEST(CapillaryForce, EquilibriumAtRCosThetaWithStiffnessTwoPiSigma) {
+    for (double deg : {30.0, 60.0, 90.0, 120.0, 150.0}) {
+        const auto law = CapillaryLawParams::from(sigma, rad(deg));
+        const double heq = r * std::cos(rad(deg)), e = 1e-6 * r;
+        EXPECT_NEAR(capillaryForce(law, heq, r), 0.0, 1e-12 * 2 * pi * r * sigma) << deg;
+        const double k =
+            -(capillaryForce(law, heq + e, r) - capillaryForce(law, heq - e, r)) / (2 * e);
+        EXPECT_NEAR(k / (2 * pi * sigma), 1.0, 1e-6) << deg;
+        // Restoring on both sides.
+        EXPECT_GT(capillaryForce(law, heq - 0.1 * r, r), 0.0);
+        EXPECT_LT(capillaryForce(law, heq + 0.1 * r, r), 0.0);
+    }
+}
+
+TEST(CapillaryForce, PassageWorkIsTheIntegralNotThePrintedEq20) {
+    for (double deg : {0.0, 30.0, 75.0, 90.0, 135.0, 180.0}) {
+        const double theta = rad(deg);
+        const double w = passageIntegral([&](double h) { return eq18(h, theta); });
+        const auto law = CapillaryLawParams::from(sigma, theta);
+        EXPECT_NEAR(passageWork(law, r), w, 1e-7 * pi * sigma * r * r) << deg;
+        EXPECT_NEAR(w, 8.0 / 3.0 * pi * sigma * r * r * std::cos(theta), 1e-7 * sigma * r * r);
+        // The energy-consistent option integrates to 4 pi sigma r^2 cos Theta.
+        const auto energy = CapillaryLawParams::from(sigma, theta, CapillaryLaw::SurfaceEnergy);
+        const double we = passageIntegral([&](double h) { return capillaryForce(energy, h, r); });
+        EXPECT_NEAR(passageWork(energy, r), we, 1e-7 * pi * sigma * r * r) << deg;
+    }
+    // The printed eq. 20 is 9 pi / 32 of the integral: 11.6 % too small.
+    EXPECT_NEAR(paperPrintedPassageWork(sigma, r, 1.0) /
+                    passageWork(CapillaryLawParams::from(sigma, 0.0), r),
+                9 * pi / 32, 1e-14);
+}
+
+TEST(CapillaryForce, FinalSpeedFromTheEnergyBalance) {
+    const double m = capillaryParticleMass();
+    bool passes = false;
+    EXPECT_NEAR(passageFinalSpeed(2.0, 3e-12, m, &passes), std::sqrt(4.0 + 6e-12 / m), 1e-14);
+    EXPECT_TRUE(passes);
+    EXPECT_EQ(passageFinalSpeed(1.0, -m, m, &passes), 1.0); // turned back with its speed
+    EXPECT_FALSE(passes);
+}
+
+TEST(CouplingForces, DragAndPressureSigns) {
+    const Vec3 f = stokesDrag(0.01, r, {0, 0, 0}, {1, 0, 0});
+    EXPECT_NEAR(f.x, -6 * pi * 0.01 * r, 1e-18);
+    EXPECT_DOUBLE_EQ(blendedViscosity(1e-3, 2e-5, 0.25), 0.25e-3 + 0.75 * 2e-5);
+    // A drop (kappa = 2/R > 0) pushes out, along -n, with A_w = pi (r^2 - h^2).
+    const double R = 250e-6;
+    EXPECT_NEAR(pressureForce(0.3 * r, r, sigma, 2 / R),
+                -pi * (r * r - 0.09 * r * r) * sigma * 2 / R, 1e-20);
+    EXPECT_EQ(pressureForce(r, r, sigma, 2 / R), 0.0);
+}
+
+TEST(AnalyticSurface, SphereDistanceNormalAndCurvature) {
+    const SphereSurface drop{{1e-4, 0, 0}, 50e-6, true};
+    const auto s = drop.sample({1e-4 + 45e-6, 0, 0}, r);
+    EXPECT_NEAR(s.h, 5e-6, 1e-18); // inside the drop: liquid side
+    EXPECT_NEAR(s.normal.x, -1.0, 1e-15);
+    EXPECT_NEAR(s.curvature, 2 / 50e-6, 1e-6);
+    EXPECT_NEAR(s.liquidFraction, 0.5 + 0.75 * 0.5 - 0.25 * 0.125, 1e-14);
+    const SphereSurface bubble{{0, 0, 0}, 50e-6, false};
+    const auto b = bubble.sample({0, 55e-6, 0}, r);
+    EXPECT_NEAR(b.h, 5e-6, 1e-18);
+    EXPECT_NEAR(b.normal.y, 1.0, 1e-15);
+    EXPECT_LT(b.curvature, 0.0);
+}
+
+// ---- the surface from an alpha field --------------------------------------------------------
+
+TEST(AlphaGradientSurface, ThePapersEstimatorOnAFaceAlignedInterfaceDoublesTheDistance) {
+    // Interface on the face z = 5 dx. Cell centres carry alpha 0 | 1 across it, the central
+    // differences give |grad alpha| = 1/(2 dx) on both sides, while the interpolated alpha
+    // changes by 1/dx: h_c = (alpha - 1/2)/|grad alpha| = 2 h, exactly, for |h| < dx/2.
+    const FlatField f = flatField(0.0, 5 * kCapillaryGridSpacing);
+    AlphaGradientSurface a;
+    a.update(f.g, f.alpha);
+    for (double s : {-0.45, -0.2, 0.0, 0.1, 0.3, 0.49}) {
+        const Vec3 x = f.point + s * f.g.dx * f.n;
+        const auto q = a.sample(x, r);
+        ASSERT_TRUE(q.surface);
+        EXPECT_NEAR(q.h, 2 * f.h(x), 1e-12 * r) << s;
+        EXPECT_NEAR(q.normal.z, 1.0, 1e-14);
+    }
+    // Interface through cell centres (z = 5.5 dx): alpha ramps over two cells and |grad alpha|
+    // falls from 1/(2dx) to 1/(4dx) away from it, h_c = h / (1 - |h|/(2 dx)).
+    const FlatField c = flatField(0.0, 5.5 * kCapillaryGridSpacing);
+    a.update(c.g, c.alpha);
+    for (double s : {-0.9, -0.5, 0.0, 0.25, 0.7}) {
+        const Vec3 x = c.point + s * c.g.dx * c.n;
+        const double h = c.h(x);
+        EXPECT_NEAR(a.sample(x, r).h, h / (1 - std::abs(h) / (2 * c.g.dx)), 1e-12 * r) << s;
+    }
+}
+
+TEST(AlphaGradientSurface, NoSurfaceWhereAlphaIsUniform) {
+    const FlatField f = flatField(0.0, 5.3 * kCapillaryGridSpacing);
+    AlphaGradientSurface a;
+    a.update(f.g, f.alpha);
+    const auto deep = a.sample(f.point + 4 * f.g.dx * f.n, r);
+    EXPECT_FALSE(deep.surface);
+    EXPECT_NEAR(deep.liquidFraction, 1.0, 1e-14);
+}
+
+TEST(PlicSurface, ExactDistanceToAlignedAndTiltedPlanes) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.95, 0.95), lat(-0.5, 0.5);
+    for (double tilt : {0.0, 30.0})
+        for (double zc : {5.0, 5.25, 5.5, 5.75, 5.37}) {
+            const FlatField f = flatField(tilt, zc * kCapillaryGridSpacing);
+            PlicSurface p;
+            p.update(f.g, f.alpha);
+            ASSERT_GT(p.interfaceCells(), 0u);
+            for (int i = 0; i < 50; ++i) {
+                // Points within r of the plane, anywhere over a cell around the foot point.
+                const Vec3 t = cross(f.n, Vec3(0, 1, 0));
+                const Vec3 x = f.point + u(rng) * r * f.n + lat(rng) * f.g.dx * t +
+                               lat(rng) * f.g.dx * Vec3(0, 1, 0);
+                const auto q = p.sample(x, r);
+                ASSERT_TRUE(q.surface);
+                EXPECT_NEAR(q.h, f.h(x), 1e-9 * r) << tilt << " " << zc;
+                EXPECT_NEAR(dot(q.normal, f.n), 1.0, 1e-12);
+            }
+        }
+}
+
+TEST(InterfaceNormal, HeightFunctionsAreExactOnAPlaneWhereYoungsIsNot) {
+    const FlatField f = flatField(30.0, 5.37 * kCapillaryGridSpacing);
+    const int i = 5, j = 5, k = 5;
+    ASSERT_GT(f.alpha[f.g.index(i, j, k)], 0.0);
+    ASSERT_LT(f.alpha[f.g.index(i, j, k)], 1.0);
+    bool hf = false;
+    const Vec3 n = interfaceNormal(f.g, f.alpha, i, j, k, &hf);
+    EXPECT_TRUE(hf);
+    EXPECT_NEAR(dot(n, f.n), 1.0, 1e-13);
+    const Vec3 y = youngsNormal(f.g, f.alpha, i, j, k);
+    EXPECT_GT(std::acos(std::min(1.0, dot(y, f.n))), 1e-3); // why the PLIC mode avoids it
+}
+
+// ---- the coupling and its transfer to the grid ----------------------------------------------
+
+TEST(Coupling, ApplyFillsEachParticleIndependently) {
+    const PlaneSurface plane{{0, 0, 0}, {0, 0, 1}};
+    CouplingParams c;
+    c.law = CapillaryLawParams::from(sigma, rad(60));
+    c.drag = true;
+    c.liquidViscosity = 0.01;
+    c.gasViscosity = 1e-5;
+    ParticleSurfaceCoupling coupling(c, plane);
+    Particles p;
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    for (int i = 0; i < 500; ++i)
+        p.add({u(rng) * r, u(rng) * r, u(rng) * r}, {u(rng), u(rng), u(rng)}, r, 2000);
+    coupling.apply(p);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double h = p.position[i].z;
+        const double eta = blendedViscosity(0.01, 1e-5, immersedFraction(h, r));
+        const Vec3 expect = eq18(h, rad(60)) * Vec3(0, 0, 1) - 6 * pi * eta * r * p.velocity[i];
+        EXPECT_NEAR(norm(p.external[i] - expect), 0.0, 1e-12 * 2 * pi * r * sigma);
+    }
+}
+
+TEST(Coupling, SpreadReactionConservesMomentum) {
+    Grid g;
+    g.nx = g.ny = g.nz = 6;
+    g.dx = 20e-6;
+    Particles p;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(0, 6 * 20e-6), f(-1e-6, 1e-6);
+    Vec3 total;
+    for (int i = 0; i < 40; ++i) {
+        p.add({u(rng), u(rng), u(rng)}, {}, r, 2000);
+        p.external.back() = {f(rng), f(rng), f(rng)};
+        total += p.external.back();
+    }
+    std::vector<Vec3> density;
+    spreadReaction(g, p, density);
+    Vec3 sum;
+    for (const auto& d : density) sum += d * g.cellVolume();
+    EXPECT_NEAR(norm(sum + total), 0.0, 1e-12 * norm(total));
+    // The same weights interpolate: a uniform field comes back exactly.
+    const std::vector<Vec3> uniform(g.cells(), Vec3(1, 2, 3));
+    EXPECT_NEAR(norm(interpolateVector(g, uniform, p.position[3]) - Vec3(1, 2, 3)), 0, 1e-14);
+}
+
+TEST(CapillaryCase, ModeByNameAndCrossKeyChecks) {
+    Schema s;
+    declareCapillaryKeys(s);
+    const std::string base = "[capillary]\nsurface_tension = 0.0707\ncontact_angle = 60.0\n";
+    try {
+        parseCase(base + "[surface]\nmode = \"gradient\"\n", "t.toml", s);
+        FAIL() << "an unknown mode must be rejected";
+    } catch (const CaseError& e) {
+        EXPECT_EQ(e.key(), "surface.mode");
+        for (const char* m : {"analytic", "alpha_gradient", "plic"})
+            EXPECT_NE(std::string(e.what()).find(m), std::string::npos) << e.what();
+    }
+    const Case plic = parseCase(base + "[surface]\nmode = \"plic\"\n", "t.toml", s);
+    EXPECT_EQ(readSurfaceMode(plic), SurfaceMode::Plic);
+    const CouplingParams p = readCouplingParams(plic);
+    EXPECT_FALSE(p.drag);     // off by default, as in the paper's drying runs
+    EXPECT_FALSE(p.pressure); // off by default
+    EXPECT_NEAR(p.law.cosTheta, 0.5, 1e-15);
+    const Case drag =
+        parseCase(base + "[drag]\nenabled = true\nliquid_viscosity = 0.01\n", "t.toml", s);
+    try {
+        readCouplingParams(drag);
+        FAIL() << "drag without a gas viscosity must be rejected";
+    } catch (const CaseError& e) {
+        EXPECT_EQ(e.key(), "drag.gas_viscosity");
+    }
+    const Case plane = parseCase(base + "[surface]\nmode = \"analytic\"\n", "t.toml", s);
+    EXPECT_THROW(readAnalyticSurface(plane), CaseError); // no surface.point
+}
+
+// ---- reduced §3.1 and §3.2 ------------------------------------------------------------------
+
+TEST(CapillaryEnergy, ReducedPassagesMatchTheExactSpeedAndThe1DReference) {
+    const double m = capillaryParticleMass();
+    const SurfaceCase analytic = makeSurfaceCase(SurfaceMode::Analytic, {});
+    const SurfaceCase plic = makeSurfaceCase(SurfaceMode::Plic, {"tilted30", 30.0, 0.37});
+    const SurfaceCase face = makeSurfaceCase(SurfaceMode::AlphaGradient, {"aligned", 0.0, 0.0});
+    for (double deg : {0.0, 120.0, 180.0})
+        for (double v0 : {2.0, 4.0}) {
+            const auto law = CapillaryLawParams::from(sigma, rad(deg));
+            const double ref = passageReference(rad(deg), v0);
+            bool passes = false;
+            const double exact = passageFinalSpeed(v0, passageWork(law, r), m, &passes);
+            ASSERT_NEAR(std::abs(ref) / exact, 1.0, 1e-6) << deg << " " << v0;
+            ASSERT_EQ(ref > 0, passes);
+            for (const SurfaceCase* s : {&analytic, &plic}) {
+                const auto run = runPassage(*s, law, v0);
+                EXPECT_NEAR(run.finalSpeed / exact, 1.0, 5e-3) << s->label << deg << " " << v0;
+                EXPECT_EQ(run.passed, passes) << s->label << deg << " " << v0;
+            }
+            // The paper's estimator on a face-aligned interface sees h_c = 2 h (test above),
+            // so the work is exactly halved: v = sqrt(v0^2 + W/m).
+            bool halfPasses = false;
+            const double half = passageFinalSpeed(v0, 0.5 * passageWork(law, r), m, &halfPasses);
+            const auto run = runPassage(face, law, v0);
+            EXPECT_NEAR(run.finalSpeed / half, 1.0, 5e-3) << deg << " " << v0;
+            EXPECT_EQ(run.passed, halfPasses);
+        }
+}
+
+TEST(CapillaryEnergy, PassageErrorFallsWithTheTimeStep) {
+    const SurfaceCase analytic = makeSurfaceCase(SurfaceMode::Analytic, {});
+    const double m = capillaryParticleMass();
+    double previous = 1.0;
+    for (double scale : {25.0, 100.0, 400.0}) {
+        double err = 0.0;
+        for (double deg : {60.0, 150.0})
+            for (double shift : {0.0, 0.5}) {
+                const auto law = CapillaryLawParams::from(sigma, rad(deg));
+                const auto run = runPassage(analytic, law, 4.0, 0.0, scale, shift);
+                err +=
+                    std::abs(run.finalSpeed / passageFinalSpeed(4.0, passageWork(law, r), m) - 1.0);
+            }
+        EXPECT_LT(err, 0.5 * previous) << scale; // at least halves per factor 4 in dt
+        previous = err;
+    }
+}
+
+TEST(CapillaryPinning, ReducedRunsPinAtRCosThetaOrLeaveAsThe1DReferenceSays) {
+    const SurfaceCase analytic = makeSurfaceCase(SurfaceMode::Analytic, {});
+    const SurfaceCase plic = makeSurfaceCase(SurfaceMode::Plic, {"tilted30", 30.0, 0.37});
+    const SurfaceCase paper = makeSurfaceCase(SurfaceMode::AlphaGradient, {"tilted30", 30.0, 0.37});
+    struct Run {
+        double deg, eta;
+    };
+    // 30 deg: ejected at 10 mPa s, pinned at 25 (1-D threshold 11.8 mPa s); 60 and 150 deg.
+    for (const Run& q : {Run{30, 10e-3}, Run{30, 25e-3}, Run{60, 5e-3}, Run{150, 25e-3}}) {
+        const auto law = CapillaryLawParams::from(sigma, rad(q.deg));
+        const Pin1D ref = pinningReference1D(rad(q.deg), q.eta);
+        for (const SurfaceCase* s : {&analytic, &plic}) {
+            const auto run = runPinning(*s, law, q.eta, 1e-6);
+            EXPECT_EQ(run.ejected, ref.ejected) << s->label << " " << q.deg << " " << q.eta;
+            if (!ref.ejected) {
+                EXPECT_NEAR(run.finalHeight / r, std::cos(rad(q.deg)), 5e-3) << s->label;
+                EXPECT_NEAR(ref.h / r, std::cos(rad(q.deg)), 5e-3);
+            }
+        }
+        // The paper's estimator: right side and outcome here (these runs are far from a
+        // threshold), its equilibrium offset is measured by `granula validate`.
+        const auto run = runPinning(paper, law, q.eta, 1e-6);
+        EXPECT_EQ(run.ejected, ref.ejected) << paper.label << " " << q.deg << " " << q.eta;
+        if (!run.ejected) {
+            EXPECT_GT(run.finalHeight * std::cos(rad(q.deg)), 0.0);
+        }
+    }
+}
+
+TEST(CapillaryValidations, ReducedCommandsWriteTheirTablesAndPassForAnalyticAndPlic) {
+    const auto dir = std::filesystem::temp_directory_path() / "granula_test_capillary";
+    std::filesystem::create_directories(dir);
+    ValidationOptions o{dir, true};
+    auto strict = [](const std::vector<Check>& checks) {
+        for (const auto& c : checks)
+            if (c.name.rfind("alpha_gradient", 0) != 0) {
+                EXPECT_TRUE(c.passed) << c.name;
+            }
+    };
+    strict(validateCapillaryEnergy(o));
+    strict(validateCapillaryPinning(o));
+    auto header = [&](const char* file) {
+        std::ifstream in(dir / file);
+        std::string line;
+        std::getline(in, line);
+        return line;
+    };
+    EXPECT_EQ(header("capillary_energy.csv"),
+              "surface_mode,theta_deg,v0,v_final,v_exact,rel_error,outcome");
+    EXPECT_EQ(header("capillary_pinning.csv"),
+              "surface_mode,theta_deg,viscosity,h_final_over_r,h_eq_over_r,outcome");
+    EXPECT_EQ(header("capillary_pinning_traj.csv"), "surface_mode,theta_deg,viscosity,t,h_over_r");
+}
