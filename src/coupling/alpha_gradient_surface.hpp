@@ -30,10 +30,13 @@ class AlphaGradientSurface {
     const Grid& grid() const { return grid_; }
 
   private:
+    // alpha and its gradient side by side: the eight corners of a sample are eight loads.
+    struct CellValues {
+        double alpha, gx, gy, gz;
+    };
     Grid grid_;
-    const std::vector<double>* alpha_ = nullptr;
     const std::vector<double>* curvature_ = nullptr;
-    std::vector<double> gx_, gy_, gz_;
+    std::vector<CellValues> cells_;
 };
 
 } // namespace granula

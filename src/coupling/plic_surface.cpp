@@ -10,6 +10,7 @@ namespace granula {
 namespace {
 
 constexpr double kPure = 1e-9; // alpha within this of 0 or 1 counts as a pure cell
+constexpr int kNearReach = 2;  // cells: the walk serves particles with r <= 1.5 dx
 
 bool interfaceCell(const Grid& g, const std::vector<double>& a, int i, int j, int k) {
     const double v = a[g.index(i, j, k)];
@@ -48,6 +49,7 @@ void PlicSurface::update(const Grid& g, const std::vector<double>& alpha,
     curvature_ = curvature;
     planeOf_.assign(g.cells(), -1);
     planes_.clear();
+    planeCellOrigin_.clear();
     heightFunctionCells_ = 0;
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
@@ -58,7 +60,27 @@ void PlicSurface::update(const Grid& g, const std::vector<double>& alpha,
                 const Vec3 o = g.origin + Vec3(i * g.dx, j * g.dx, k * g.dx);
                 planeOf_[g.index(i, j, k)] = int(planes_.size());
                 planes_.push_back(planeForFraction(n, alpha[g.index(i, j, k)], o, g.dx));
+                planeCellOrigin_.push_back(o);
                 heightFunctionCells_ += hf;
+            }
+    nearest_.assign(g.cells(), -1);
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                int best = -1, bestD2 = 1 << 30;
+                for (int c = std::max(k - kNearReach, 0); c <= std::min(k + kNearReach, g.nz - 1);
+                     ++c)
+                    for (int b = std::max(j - kNearReach, 0);
+                         b <= std::min(j + kNearReach, g.ny - 1); ++b)
+                        for (int a = std::max(i - kNearReach, 0);
+                             a <= std::min(i + kNearReach, g.nx - 1); ++a) {
+                            const int p = planeOf_[g.index(a, b, c)];
+                            const int d2 =
+                                (a - i) * (a - i) + (b - j) * (b - j) + (c - k) * (c - k);
+                            if (p >= 0 && d2 < bestD2) best = p, bestD2 = d2;
+                        }
+                nearest_[g.index(i, j, k)] = best;
             }
 }
 
@@ -67,6 +89,37 @@ SurfaceSample PlicSurface::sample(const Vec3& x, double r) const {
     SurfaceSample out;
     out.liquidFraction = interpolate(g, *alpha_, x);
     if (planes_.empty()) return out;
+    if (r > (kNearReach - 0.5) * g.dx) return searchBlock(x, r, out);
+    auto cellOf = [&](const Vec3& p) {
+        const int i = std::clamp(int(std::floor((p.x - g.origin.x) / g.dx)), 0, g.nx - 1);
+        const int j = std::clamp(int(std::floor((p.y - g.origin.y) / g.dx)), 0, g.ny - 1);
+        const int k = std::clamp(int(std::floor((p.z - g.origin.z) / g.dx)), 0, g.nz - 1);
+        return g.index(i, j, k);
+    };
+    int p = nearest_[cellOf(x)];
+    if (p < 0) return out;
+    // Walk to the plane of the cell that holds the foot point (one or two hops on a smooth
+    // surface; bounded, since neighbouring planes can hand the foot back and forth).
+    double h = signedDistance(planes_[std::size_t(p)], x);
+    for (int hop = 0; hop < 4; ++hop) {
+        const int q = planeOf_[cellOf(x - h * planes_[std::size_t(p)].normal)];
+        if (q < 0 || q == p) break;
+        p = q;
+        h = signedDistance(planes_[std::size_t(p)], x);
+    }
+    const InterfacePlane& pl = planes_[std::size_t(p)];
+    if (boxDistance(x - h * pl.normal, planeCellOrigin_[std::size_t(p)], g.dx) > 0.5 * g.dx)
+        return out;
+    out.surface = true;
+    out.h = h;
+    out.normal = pl.normal;
+    if (curvature_) out.curvature = interpolate(g, *curvature_, x);
+    return out;
+}
+
+// Particles larger than the walk serves: every interface cell within reach is tried.
+SurfaceSample PlicSurface::searchBlock(const Vec3& x, double r, SurfaceSample out) const {
+    const Grid& g = grid_;
     const int dims[3] = {g.nx, g.ny, g.nz};
     int c[3];
     for (int d = 0; d < 3; ++d)

@@ -5,12 +5,14 @@
 // that plane's normal (into the liquid).
 //
 // Interface cells: 0 < alpha < 1, and full or empty cells with a pure face neighbour of the
-// other phase (an interface lying exactly on a cell face leaves no cut cell). Their planes are built once per
-// alpha field (update), with the normal of interface_normal.hpp and the fluid's exact
-// planeForFraction; a particle then only looks them up. Choosing the plane by the foot point
-// keeps one plane for a particle moving along the normal of a flat interface, so h_c is exactly
-// the distance and the passage work exact; between cells of a curved interface h_c can jump by
-// the mismatch of neighbouring planes (O(kappa dx^2)). Units: m.
+// other phase (an interface lying exactly on a cell face leaves no cut cell). Their planes are
+// built once per alpha field (update), with the normal of interface_normal.hpp and the fluid's
+// exact planeForFraction, together with a map from each cell to its nearest interface cell: a
+// particle starts there and walks to the cell of its foot point (a hop or two), no search.
+// Choosing the plane by the foot point keeps one plane for a particle moving along the normal
+// of a flat interface, so h_c is exactly the distance and the passage work exact; between
+// cells of a curved interface h_c can jump by the mismatch of neighbouring planes
+// (O(kappa dx^2)). Units: m.
 #include "core/grid.hpp"
 #include "coupling/surface_sample.hpp"
 #include "fluid/plic.hpp"
@@ -35,11 +37,17 @@ class PlicSurface {
     }
 
   private:
+    SurfaceSample searchBlock(const Vec3& x, double r, SurfaceSample out) const;
+
     Grid grid_;
     const std::vector<double>* alpha_ = nullptr;
     const std::vector<double>* curvature_ = nullptr;
     std::vector<int> planeOf_; // per cell: index into planes_, -1 if none
     std::vector<InterfacePlane> planes_;
+    std::vector<Vec3> planeCellOrigin_;
+    // Per cell: the plane of the nearest interface cell within kNearReach cells, -1 if none;
+    // where the walk from it to the foot point's cell starts.
+    std::vector<int> nearest_;
     std::size_t heightFunctionCells_ = 0;
 };
 
