@@ -38,5 +38,7 @@ std::vector<Check> validateStaticDrop(const ValidationOptions& o);
 std::vector<Check> validateDeformation(const ValidationOptions& o);
 std::vector<Check> validateD2Law(const ValidationOptions& o);
 std::vector<Check> validateOscillatingDrop(const ValidationOptions& o);
+std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o);
+std::vector<Check> validateCapillaryPinning(const ValidationOptions& o);
 
 } // namespace granula
