@@ -4,6 +4,8 @@
 #include "particles/dem.hpp"
 #include "validation/dem_scenarios.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -71,8 +73,18 @@ double capillaryTime(double sigma) {
 
 namespace {
 
+// One particle is far too little work to share: a parallel region costs microseconds, more
+// than the step. The engine's regions then run on the calling thread alone (the setting is
+// the calling thread's own, so runs can still go side by side on several threads).
+struct SingleThreaded {
+    int previous = omp_get_max_threads();
+    SingleThreaded() { omp_set_num_threads(1); }
+    ~SingleThreaded() { omp_set_num_threads(previous); }
+};
+
 // A DEM engine holding the one particle, its forces from the coupling hook.
 struct OneParticle {
+    SingleThreaded single;
     ParticleSurfaceCoupling coupling;
     std::unique_ptr<Dem> dem;
 
@@ -99,14 +111,15 @@ struct OneParticle {
 } // namespace
 
 PassageResult runPassage(const SurfaceCase& s, const CapillaryLawParams& law, double v0, double dt,
-                         double stepsPerScale) {
+                         double stepsPerScale, double startShift) {
     const double r = kCapillaryRadius;
     CouplingParams c;
     c.law = law;
     PassageResult out;
     out.dt =
         dt > 0 ? dt : std::min(2.0 * r / v0, capillaryTime(law.surfaceTension)) / stepsPerScale;
-    OneParticle one(s, c, s.point - 2.0 * r * s.normal, v0 * s.normal, out.dt);
+    OneParticle one(s, c, s.point - (2.0 * r + startShift * v0 * out.dt) * s.normal, v0 * s.normal,
+                    out.dt);
     const long maxSteps = long(2e7);
     for (; out.steps < maxSteps; ++out.steps) {
         one.dem->step();

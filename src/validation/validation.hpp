@@ -35,6 +35,9 @@ Check makeCheck(std::string name, double measured, double tolerance, std::string
 // Each validation lives in its own file.
 std::vector<Check> validateDem(const ValidationOptions& o);
 std::vector<Check> validateStaticDrop(const ValidationOptions& o);
+std::vector<Check> validateDeformation(const ValidationOptions& o);
+std::vector<Check> validateD2Law(const ValidationOptions& o);
+std::vector<Check> validateOscillatingDrop(const ValidationOptions& o);
 std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o);
 std::vector<Check> validateCapillaryPinning(const ValidationOptions& o);
 
