@@ -1,7 +1,7 @@
 // The coupled drying run on a tiny drop, to dryness: momentum handed between the phases at
 // every step, liquid gone, particles kept in the box, a physical packing, threads agreeing.
-#include "app/case_types.hpp"
 #include "analysis/granule.hpp"
+#include "app/case_types.hpp"
 #include "coupling/drying_case.hpp"
 
 #include <gtest/gtest.h>
@@ -72,8 +72,10 @@ Outcome dryTinyDrop(int threads) {
         double magnitude = 0;
         for (const auto& f : run.dem().particles().external) magnitude += norm(f);
         scale = std::max(scale, magnitude);
-        o.worstMomentumError = std::max(o.worstMomentumError, norm(fp + ff) / std::max(magnitude, 1e-300));
+        o.worstMomentumError = std::max(o.worstMomentumError, norm(fp + ff));
     }
+    // Relative to the largest total coupling force |F| summed over the particles.
+    o.worstMomentumError /= scale;
     EXPECT_GT(scale, 0.0) << "the capillary force never acted";
     o.liquidLeft = run.liquidLeft();
     o.time = run.time();

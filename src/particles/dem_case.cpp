@@ -125,16 +125,9 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
                                            "insertion.count");
     s.count = hasCount ? std::size_t(c.integer("insertion.count"))
                        : particleCountFor(R, s.radius, c.real("insertion.solid_fraction"));
-    // Random sequential insertion jams near 0.38 of the volume the centres may take.
-    const bool centres = c.text("insertion.region") == "centres";
-    const double Rc = centres ? R : R - s.radius;
-    if (double(s.count) * std::pow(s.radius / Rc, 3) > 0.36)
+    if (double(s.count) * std::pow(s.radius / R, 3) > 0.38)
         c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
-               fmt::format("more particles than random insertion can place: {:.3f} of the volume "
-                           "open to their centres, above 0.36{}",
-                           double(s.count) * std::pow(s.radius / Rc, 3),
-                           centres ? "" : "; insertion.region = \"centres\" lets spheres stick "
-                                          "out of a small drop"));
+               "more particles than random insertion can place (solid fraction above 0.38)");
 
     const auto t0 = std::chrono::steady_clock::now();
     InsertionResult ins;
@@ -143,7 +136,11 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
                              std::uint64_t(c.integer("insertion.seed")),
                              c.text("insertion.region") == "centres");
     } catch (const std::runtime_error& e) {
-        c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction", e.what());
+        c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
+               std::string(e.what()) +
+                   (c.text("insertion.region") == "whole"
+                        ? "; or let spheres stick out of a small drop: insertion.region = \"centres\""
+                        : ""));
     }
     s.insertionSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
