@@ -184,17 +184,25 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     double lastCheckpoint = 0, lastWall = 0;
     long lastFluid = fluid.steps(), lastDem = dem.steps();
     auto dry = [&] { return run.liquidLeft() < endLiquid; };
+    double lastLoss = 0.0; // liquid fraction the last step evaporated
     while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
         const double maxDt = std::max(toEvent, 0.1 * fluid.stableTimeStep());
-        const bool hist =
-            fluid.time() + std::min(maxDt, fluid.stableTimeStep()) >= nextHist * (1 - 1e-9);
+        const double tNext = fluid.time() + std::min(maxDt, fluid.stableTimeStep());
+        // The step that may end the run records too (its last row and snapshot): near the end
+        // time, or when the liquid left is within two steps' evaporation of dry.
+        const bool mayEnd =
+            tNext >= endTime * (1 - 1e-9) || run.liquidLeft() - 2.0 * lastLoss < endLiquid;
+        const bool hist = tNext >= nextHist * (1 - 1e-9) || mayEnd;
         if (hist) dem.recordNextForces();
+        const double leftBefore = run.liquidLeft();
         // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
         // of a step are those of its first sub-step, close enough for a history.
         last = run.step(maxDt);
-        const bool out = fluid.time() >= nextOut * (1 - 1e-9) || dry();
+        lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
+        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry();
+        const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         if (hist || out) {
             check();
             record(out);
@@ -224,11 +232,6 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
     }
     progress.finish();
-    if (!(fluid.time() < endTime * (1 - 1e-12) && !dry())) {
-        dem.recordNextForces();
-        dem.computeForces();
-        record(true);
-    }
     checkpoint();
     const double wall = progress.elapsed();
     fmt::print(

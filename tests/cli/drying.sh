@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The coupled drying run from the command line, on a tiny drop: it dries, measures its
+# granule, writes particles and fields; stopped and restarted it ends bit for bit the same.
+set -euo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+c="$src/tests/cases/tiny_drop.toml"
+"$granula" info "$c" | grep -q "drying time (d2-law)"
+"$granula" run "$c" -o "$out/dry" --threads 2 > "$out/log.txt"
+grep -q "^dry at t = " "$out/log.txt"
+for f in granule.json radial_profile.csv cross_section.csv history.csv particles.pvd fluid.pvd case.toml; do
+  test -s "$out/dry/$f" || { echo "missing $f"; exit 1; }
+done
+grep -q '"liquid_left": 0.000' "$out/dry/granule.json"
+head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
+# Restart: half-way, then on to the same end, gives the same last state.
+"$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
+"$granula" run "$c" -o "$out/b" --threads 2 --set simulation.end_time=5e-4 > /dev/null
+"$granula" run "$out/b/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > "$out/rlog.txt"
+grep -q "restarted from" "$out/rlog.txt"
+diff <(tail -1 "$out/a/history.csv") <(tail -1 "$out/b/history.csv")
+echo "drying ok"
