@@ -38,36 +38,69 @@ double Dem::kineticEnergy() const {
 
 // Velocity Verlet. The first half kick, the drift and the rebuild test (has any particle moved
 // more than skin/2 since the list was built?) share one pass; the second half kick is done
-// inside the force evaluation, as soon as a particle's force is complete.
+// inside the force evaluation, as soon as a particle's force is complete. When no rebuild is
+// due (most steps) the drift and the force evaluation run in one parallel region, so a step
+// costs one fork and two barriers.
 void Dem::step() {
     const std::size_t n = p_.size();
+    const bool mayRebuild = list_.positionsAtBuild().size() != n || list_.builds() == 0;
+    time_ += dt_;
+    if (mayRebuild || couplingForces) {
+        // The coupling callback runs between the drift and the forces, outside any region.
+        int rebuild = mayRebuild;
+#pragma omp parallel if (n >= kParallelMin)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            if (drift(n * t / nt, n * (t + 1) / nt)) {
+#pragma omp atomic write
+                rebuild = 1;
+            }
+        }
+        if (rebuild) list_.build(p_);
+        forces(true);
+    } else {
+        ForcePass pass = prepareForces();
+        int rebuild = 0;
+#pragma omp parallel if (n >= kParallelMin)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            if (drift(n * t / nt, n * (t + 1) / nt)) {
+#pragma omp atomic write
+                rebuild = 1;
+            }
+#pragma omp barrier
+            int again;
+#pragma omp atomic read
+            again = rebuild;
+            if (!again) threadForces(pass, t, nt, true);
+        }
+        if (rebuild) {
+            list_.build(p_);
+            recordNext_ = pass.record; // the evaluation below is the one to record
+            forces(true);
+        } else {
+            finishDiagnostics(pass);
+        }
+    }
+    ++steps_;
+}
+
+bool Dem::drift(std::size_t begin, std::size_t end) {
     Vec3* x = p_.position.data();
     Vec3* v = p_.velocity.data();
     const Vec3* f = p_.force.data();
     const double* im = p_.invMass.data();
     const double h = 0.5 * dt_, dt = dt_;
-    const auto& x0 = list_.positionsAtBuild();
+    const Vec3* xb = list_.positionsAtBuild().data();
+    const bool check = list_.positionsAtBuild().size() == p_.size();
     const double limit2 = 0.25 * list_.skin() * list_.skin();
-    int rebuild = x0.size() != n || list_.builds() == 0;
-    const Vec3* xb = x0.data();
-    if (rebuild) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-        for (std::size_t i = 0; i < n; ++i) {
-            v[i] += (h * im[i]) * f[i];
-            x[i] += dt * v[i];
-        }
-    } else {
-#pragma omp parallel for schedule(static) reduction(| : rebuild) if (n >= kParallelMin)
-        for (std::size_t i = 0; i < n; ++i) {
-            v[i] += (h * im[i]) * f[i];
-            x[i] += dt * v[i];
-            rebuild |= norm2(x[i] - xb[i]) > limit2;
-        }
+    bool moved = false;
+    for (std::size_t i = begin; i < end; ++i) {
+        v[i] += (h * im[i]) * f[i];
+        x[i] += dt * v[i];
+        if (check) moved |= norm2(x[i] - xb[i]) > limit2;
     }
-    if (rebuild) list_.build(p_);
-    time_ += dt_;
-    forces(true);
-    ++steps_;
+    return moved;
 }
 
 // The contact point of a pair, where the wet/dry rule samples alpha: the centre of the
@@ -111,13 +144,12 @@ void Dem::pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnos
                 if (fl[k]) fl[k] = 0, hist[k] = Vec3{}; // the contact opened: history is dropped
                 continue;
             }
-            // One division serves 1/d (the normal), 1/(ri + rj) (rbar) and 1/d^2 (a^2).
+            // rbar depends on the radii only, so its division runs beside the square root.
+            const double rbar = ri * rj / rs;
             const double dist = std::sqrt(d2);
-            const double q = 1.0 / (dist * rs);
-            const double invDist = q * rs;
+            const double invDist = 1.0 / dist;
             const Vec3 n = dx * invDist;
             const double overlap = rs - dist;
-            const double rbar = ri * rj * (q * dist);
             const double a2 = intersectionRadius2(ri, rj, d2, invDist * invDist);
             fl[k] = updateWetness(fl[k], Liquid, liquid,
                                   Liquid ? contactPoint(xi, n, dist, ri, rj) : xi);
@@ -201,10 +233,10 @@ void Dem::finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool 
     if (kick) p_.velocity[i] += (0.5 * dt_ * p_.invMass[i]) * total;
 }
 
-void Dem::forces(bool kick) {
+Dem::ForcePass Dem::prepareForces() {
     const std::size_t n = p_.size();
-    if (couplingForces) couplingForces(time_, p_);
-    const bool record = recordNext_;
+    ForcePass pass;
+    pass.record = recordNext_;
     recordNext_ = false;
     bool wallsMoved = wallsAtRefresh_.size() != walls_.size();
     for (std::size_t w = 0; !wallsMoved && w < walls_.size(); ++w)
@@ -214,78 +246,90 @@ void Dem::forces(bool kick) {
         refreshWallCandidates();
     const int maxThreads = omp_get_max_threads();
     if (int(threadForce_.size()) < maxThreads) threadForce_.resize(maxThreads);
-    if (record) {
+    for (int t = 1; t < maxThreads; ++t)
+        if (threadForce_[t].size() < n) threadForce_[t].resize(n);
+    if (pass.record) {
         threadCoord_.resize(maxThreads);
         threadForceMag_.resize(maxThreads);
+        partial_.assign(maxThreads, ContactDiagnostics{});
     }
-    std::vector<ContactDiagnostics> partial(record ? maxThreads : 0);
+    return pass;
+}
+
+void Dem::forces(bool kick) {
+    if (couplingForces) couplingForces(time_, p_);
+    ForcePass pass = prepareForces();
+#pragma omp parallel if (p_.size() >= kParallelMin)
+    threadForces(pass, omp_get_thread_num(), omp_get_num_threads(), kick);
+    finishDiagnostics(pass);
+}
+
+// One thread's share of a force evaluation (called inside a parallel region by every thread).
+// Thread t takes the particles [n t/nt, n (t+1)/nt): the split depends on nothing but n and the
+// thread count, so a restart or a rebuild at another moment sums in the same order. Thread 0
+// accumulates straight into the force array; thread t > 0 writes only to particles from its
+// first one on (the list holds j > i), so its buffer is zeroed and summed from there. Fixed
+// order, no atomics.
+void Dem::threadForces(const ForcePass& pass, int t, int nt, bool kick) {
+    const std::size_t n = p_.size();
+    const bool record = pass.record;
     const bool liquid = liquid_.present();
     const bool fixed = law_.fixedStiffness >= 0.0;
-
-#pragma omp parallel if (n >= kParallelMin)
-    {
-        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-        // Thread t takes the particles [n t/nt, n (t+1)/nt): the split depends on nothing but
-        // n and the thread count, so a restart or a rebuild at another moment sums in the same
-        // order. Thread 0 accumulates straight into the force array; thread t > 0 writes only
-        // to particles from its first one on (the list holds j > i), so its buffer is zeroed
-        // and summed from there. Fixed order, no atomics.
-        auto first = [&](int s) { return n * std::size_t(s) / std::size_t(nt); };
-        const std::size_t begin = first(t), end = first(t + 1);
-        if (t > 0 && threadForce_[t].size() < n) threadForce_[t].resize(n);
-        Vec3* f = t == 0 ? p_.force.data() : threadForce_[t].data();
-        std::fill(f + (t == 0 ? 0 : begin), f + n, Vec3{});
-        int* coord = nullptr;
-        double* fmag = nullptr;
-        ContactDiagnostics* d = nullptr;
-        if (record) {
-            threadCoord_[t].assign(n, 0);
-            threadForceMag_[t].assign(n, 0.0);
-            coord = threadCoord_[t].data();
-            fmag = threadForceMag_[t].data();
-            d = &partial[t];
-        }
-        if (record) {
-            if (liquid)
-                fixed ? pairForces<true, true, true>(begin, end, f, d, coord, fmag)
-                      : pairForces<true, true, false>(begin, end, f, d, coord, fmag);
-            else
-                fixed ? pairForces<true, false, true>(begin, end, f, d, coord, fmag)
-                      : pairForces<true, false, false>(begin, end, f, d, coord, fmag);
-        } else {
-            if (liquid)
-                fixed ? pairForces<false, true, true>(begin, end, f, d, coord, fmag)
-                      : pairForces<false, true, false>(begin, end, f, d, coord, fmag);
-            else
-                fixed ? pairForces<false, false, true>(begin, end, f, d, coord, fmag)
-                      : pairForces<false, false, false>(begin, end, f, d, coord, fmag);
-        }
-#pragma omp barrier
-        for (std::size_t i = begin; i < end; ++i) {
-            for (int s = 1; s < nt && first(s) <= i; ++s) p_.force[i] += threadForce_[s][i];
-            if (record) {
-                for (int s = 1; s < nt; ++s) {
-                    threadCoord_[0][i] += threadCoord_[s][i];
-                    threadForceMag_[0][i] += threadForceMag_[s][i];
-                }
-                finishForces<true>(i, d, threadForceMag_[0].data(), kick);
-            } else {
-                finishForces<false>(i, nullptr, nullptr, kick);
-            }
-        }
+    auto first = [&](int s) { return n * std::size_t(s) / std::size_t(nt); };
+    const std::size_t begin = first(t), end = first(t + 1);
+    Vec3* f = t == 0 ? p_.force.data() : threadForce_[t].data();
+    std::fill(f + (t == 0 ? 0 : begin), f + n, Vec3{});
+    int* coord = nullptr;
+    double* fmag = nullptr;
+    ContactDiagnostics* d = nullptr;
+    if (record) {
+        threadCoord_[t].assign(n, 0);
+        threadForceMag_[t].assign(n, 0.0);
+        coord = threadCoord_[t].data();
+        fmag = threadForceMag_[t].data();
+        d = &partial_[t];
     }
     if (record) {
-        diag_ = ContactDiagnostics{};
-        for (const auto& d : partial) {
-            diag_.elasticEnergy += d.elasticEnergy;
-            diag_.contacts += d.contacts;
-            diag_.wallContacts += d.wallContacts;
-            diag_.maxOverlapOverRadius =
-                std::max(diag_.maxOverlapOverRadius, d.maxOverlapOverRadius);
-        }
-        diag_.coordination = threadCoord_[0];
-        diag_.contactForceMagnitude = threadForceMag_[0];
+        if (liquid)
+            fixed ? pairForces<true, true, true>(begin, end, f, d, coord, fmag)
+                  : pairForces<true, true, false>(begin, end, f, d, coord, fmag);
+        else
+            fixed ? pairForces<true, false, true>(begin, end, f, d, coord, fmag)
+                  : pairForces<true, false, false>(begin, end, f, d, coord, fmag);
+    } else {
+        if (liquid)
+            fixed ? pairForces<false, true, true>(begin, end, f, d, coord, fmag)
+                  : pairForces<false, true, false>(begin, end, f, d, coord, fmag);
+        else
+            fixed ? pairForces<false, false, true>(begin, end, f, d, coord, fmag)
+                  : pairForces<false, false, false>(begin, end, f, d, coord, fmag);
     }
+#pragma omp barrier
+    for (std::size_t i = begin; i < end; ++i) {
+        for (int s = 1; s < nt && first(s) <= i; ++s) p_.force[i] += threadForce_[s][i];
+        if (record) {
+            for (int s = 1; s < nt; ++s) {
+                threadCoord_[0][i] += threadCoord_[s][i];
+                threadForceMag_[0][i] += threadForceMag_[s][i];
+            }
+            finishForces<true>(i, d, threadForceMag_[0].data(), kick);
+        } else {
+            finishForces<false>(i, nullptr, nullptr, kick);
+        }
+    }
+}
+
+void Dem::finishDiagnostics(const ForcePass& pass) {
+    if (!pass.record) return;
+    diag_ = ContactDiagnostics{};
+    for (const auto& d : partial_) {
+        diag_.elasticEnergy += d.elasticEnergy;
+        diag_.contacts += d.contacts;
+        diag_.wallContacts += d.wallContacts;
+        diag_.maxOverlapOverRadius = std::max(diag_.maxOverlapOverRadius, d.maxOverlapOverRadius);
+    }
+    diag_.coordination = threadCoord_[0];
+    diag_.contactForceMagnitude = threadForceMag_[0];
 }
 
 } // namespace granula

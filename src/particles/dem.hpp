@@ -79,7 +79,14 @@ class Dem {
                     double* fmag);
     template <bool Record>
     void finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool kick);
+    struct ForcePass {
+        bool record = false;
+    };
     void forces(bool kick);
+    ForcePass prepareForces();
+    void threadForces(const ForcePass& pass, int t, int nt, bool kick);
+    void finishDiagnostics(const ForcePass& pass);
+    bool drift(std::size_t begin, std::size_t end); // true: some particle left its skin
     void refreshWallCandidates();
 
     Particles p_;
@@ -97,6 +104,7 @@ class Dem {
     std::vector<std::vector<Vec3>> threadForce_;
     std::vector<std::vector<int>> threadCoord_;
     std::vector<std::vector<double>> threadForceMag_;
+    std::vector<ContactDiagnostics> partial_; // per thread, during a recorded evaluation
     // Particles that can touch a wall before the next neighbour-list build (those within
     // r + skin of one at the build): the others skip the wall loop. Refreshed whenever the list
     // was rebuilt (by anyone) or a wall moved.

@@ -16,10 +16,19 @@ inline Vec3 frictionForce(Vec3& xi, const Vec3& n, const Vec3& tangentialVelocit
                           double kt, double coulombLimit) {
     const double xn = dot(xi, n);
     if (xn != 0.0) {
-        const double len2 = norm2(xi);
+        const double len2 = norm2(xi), invLen2 = 1.0 / len2;
         xi -= xn * n;
-        const double l2 = norm2(xi);
-        if (l2 > 0.0) xi *= std::sqrt(len2 / l2);
+        // Projection shortens xi^2 by xn^2: the length comes back with 1/sqrt(1 - e),
+        // e = xn^2/xi^2. Normals turn little per step, and for e < 1e-3 the series to e^4 is
+        // exact to 3e-16 and keeps a square root and a division off the contact's critical
+        // path (1/len2 only needs the stored history).
+        const double e = xn * xn * invLen2;
+        if (e < 1e-3) {
+            xi *= 1.0 + e * (0.5 + e * (0.375 + e * (0.3125 + e * 0.2734375)));
+        } else {
+            const double l2 = norm2(xi);
+            if (l2 > 0.0) xi *= std::sqrt(len2 / l2);
+        }
     }
     xi += tangentialVelocity * dt;
     Vec3 ft = -kt * xi;
