@@ -2,6 +2,7 @@
 // near a wall (refreshed at list builds and when a wall moves), the rebuild test folded into
 // the drift, and the per-thread force buffers that start at each thread's first particle.
 #include "particles/dem.hpp"
+#include "particles/friction.hpp"
 #include "particles/insertion.hpp"
 #include "validation/dem_scenarios.hpp"
 
@@ -9,6 +10,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace granula;
 
@@ -111,4 +113,20 @@ TEST(Threads, ThreeThreadsAgreeWithOneToRoundOff) {
     double worst = 0;
     for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(a[i] - b[i]));
     EXPECT_LT(worst, 1e-6 * r);
+}
+
+// The history is turned into the tangent plane with its length kept, by a series for small
+// turns (e < 1e-3) and exactly for large ones: both stay in the plane and keep the length to
+// round-off, for turns of 0.1 to 10 degrees per step.
+TEST(Friction, HistoryKeepsItsLengthForSmallAndLargeTurns) {
+    for (double degrees : {0.1, 1.0, 1.8, 2.0, 5.0, 10.0}) {
+        Vec3 xi{1e-7, 0, 0};
+        for (int k = 1; k <= 9; ++k) {
+            const double a = k * degrees * std::numbers::pi / 180.0;
+            const Vec3 n{-std::sin(a), 0, std::cos(a)};
+            frictionForce(xi, n, {}, 1e-7, 1.0, 1e9);
+            EXPECT_NEAR(dot(xi, n) / 1e-7, 0.0, 1e-14) << degrees;
+            EXPECT_NEAR(norm(xi) / 1e-7, 1.0, 1e-14) << degrees;
+        }
+    }
 }

@@ -193,44 +193,71 @@ void Dem::refreshWallCandidates() {
     wallCandidatesBuild_ = list_.builds();
 }
 
-// Walls, body and external forces: per particle, no sharing between threads.
-template <bool Record>
-void Dem::finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool kick) {
+// The wall contacts of particle i (only called for particles near a wall); returns the force.
+template <bool Record> Vec3 Dem::wallForces(std::size_t i, ContactDiagnostics* d, double* fmag) {
     const Vec3 x = p_.position[i], v = p_.velocity[i];
-    const double r = p_.radius[i], m = p_.mass[i];
-    Vec3 f = p_.external[i] + m * body.gravity - body.viscousDrag * v;
-    if (body.centralAcceleration != 0.0 && time_ < body.centralPullEnd) {
-        const Vec3 c = body.centre - x;
-        const double l = norm(c);
-        if (l > 0.0) f += (m * body.centralAcceleration / l) * c;
-    }
-    if (nearWall_[i]) {
-        for (std::size_t w = 0; w < walls_.size(); ++w) {
-            Wall& wall = walls_[w];
-            const double gap = dot(x - wall.point, wall.normal);
-            const double overlap = r - gap;
-            if (overlap <= 0.0) {
-                if (wall.flags[i]) wall.flags[i] = 0, wall.shear[i] = Vec3{};
-                continue;
-            }
-            const Vec3 cp = x - gap * wall.normal;
-            wall.flags[i] = updateWetness(wall.flags[i], liquid_.present(), liquid_, cp);
-            double elastic;
-            const Vec3 fw = contactForce(wallLaw_[w], wall.normal, overlap, r,
-                                         wallIntersectionRadius2(r, overlap), v, dt_, wall.shear[i],
-                                         wall.flags[i] & kDry, elastic);
-            f += fw;
-            if constexpr (Record) {
-                d->elasticEnergy += elastic;
-                d->wallContacts += 1;
-                d->maxOverlapOverRadius = std::max(d->maxOverlapOverRadius, overlap / r);
-                fmag[i] += norm(fw);
-            }
+    const double r = p_.radius[i];
+    Vec3 f{};
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        Wall& wall = walls_[w];
+        const double gap = dot(x - wall.point, wall.normal);
+        const double overlap = r - gap;
+        if (overlap <= 0.0) {
+            if (wall.flags[i]) wall.flags[i] = 0, wall.shear[i] = Vec3{};
+            continue;
+        }
+        const Vec3 cp = x - gap * wall.normal;
+        wall.flags[i] = updateWetness(wall.flags[i], liquid_.present(), liquid_, cp);
+        double elastic;
+        const Vec3 fw =
+            contactForce(wallLaw_[w], wall.normal, overlap, r, wallIntersectionRadius2(r, overlap),
+                         v, dt_, wall.shear[i], wall.flags[i] & kDry, elastic);
+        f += fw;
+        if constexpr (Record) {
+            d->elasticEnergy += elastic;
+            d->wallContacts += 1;
+            d->maxOverlapOverRadius = std::max(d->maxOverlapOverRadius, overlap / r);
+            fmag[i] += norm(fw);
         }
     }
-    const Vec3 total = p_.force[i] + f;
-    p_.force[i] = total;
-    if (kick) p_.velocity[i] += (0.5 * dt_ * p_.invMass[i]) * total;
+    return f;
+}
+
+// Completes the forces of particles begin..end-1: the other threads' pair contributions, walls,
+// body and external forces, then (kick) the second half kick. Per particle, no sharing between
+// threads; the engine's members are read into locals once for the range.
+template <bool Record>
+void Dem::finishForces(std::size_t begin, std::size_t end, int nt, ContactDiagnostics* d,
+                       double* fmag, bool kick) {
+    const Vec3* x = p_.position.data();
+    Vec3* v = p_.velocity.data();
+    Vec3* force = p_.force.data();
+    const Vec3* external = p_.external.data();
+    const double* mass = p_.mass.data();
+    const double* im = p_.invMass.data();
+    const std::uint8_t* near = nearWall_.data();
+    const Vec3 g = body.gravity, centre = body.centre;
+    const double drag = body.viscousDrag, h = 0.5 * dt_;
+    const double pull = time_ < body.centralPullEnd ? body.centralAcceleration : 0.0;
+    // Buffers of the other threads that reach into this range (they start at their thread's
+    // first particle; thread 0 listed them before the barrier).
+    const Vec3* const* other = otherBuffer_.data();
+    const std::size_t* otherStart = otherStart_.data();
+    const int others = nt - 1;
+    for (std::size_t i = begin; i < end; ++i) {
+        const double m = mass[i];
+        Vec3 f = force[i];
+        for (int s = 0; s < others && otherStart[s] <= i; ++s) f += other[s][i];
+        f += external[i] + m * g - drag * v[i];
+        if (pull != 0.0) {
+            const Vec3 c = centre - x[i];
+            const double l = norm(c);
+            if (l > 0.0) f += (m * pull / l) * c;
+        }
+        if (near[i]) f += wallForces<Record>(i, d, fmag);
+        force[i] = f;
+        if (kick) v[i] += (h * im[i]) * f;
+    }
 }
 
 Dem::ForcePass Dem::prepareForces() {
@@ -246,6 +273,7 @@ Dem::ForcePass Dem::prepareForces() {
         refreshWallCandidates();
     const int maxThreads = omp_get_max_threads();
     if (int(threadForce_.size()) < maxThreads) threadForce_.resize(maxThreads);
+    otherBuffer_.resize(maxThreads), otherStart_.resize(maxThreads);
     for (int t = 1; t < maxThreads; ++t)
         if (threadForce_[t].size() < n) threadForce_[t].resize(n);
     if (pass.record) {
@@ -279,6 +307,9 @@ void Dem::threadForces(const ForcePass& pass, int t, int nt, bool kick) {
     const std::size_t begin = first(t), end = first(t + 1);
     Vec3* f = t == 0 ? p_.force.data() : threadForce_[t].data();
     std::fill(f + (t == 0 ? 0 : begin), f + n, Vec3{});
+    if (t == 0)
+        for (int s = 1; s < nt; ++s)
+            otherBuffer_[s - 1] = threadForce_[s].data(), otherStart_[s - 1] = first(s);
     int* coord = nullptr;
     double* fmag = nullptr;
     ContactDiagnostics* d = nullptr;
@@ -305,17 +336,15 @@ void Dem::threadForces(const ForcePass& pass, int t, int nt, bool kick) {
                   : pairForces<false, false, false>(begin, end, f, d, coord, fmag);
     }
 #pragma omp barrier
-    for (std::size_t i = begin; i < end; ++i) {
-        for (int s = 1; s < nt && first(s) <= i; ++s) p_.force[i] += threadForce_[s][i];
-        if (record) {
+    if (record) {
+        for (std::size_t i = begin; i < end; ++i)
             for (int s = 1; s < nt; ++s) {
                 threadCoord_[0][i] += threadCoord_[s][i];
                 threadForceMag_[0][i] += threadForceMag_[s][i];
             }
-            finishForces<true>(i, d, threadForceMag_[0].data(), kick);
-        } else {
-            finishForces<false>(i, nullptr, nullptr, kick);
-        }
+        finishForces<true>(begin, end, nt, d, threadForceMag_[0].data(), kick);
+    } else {
+        finishForces<false>(begin, end, nt, nullptr, nullptr, kick);
     }
 }
 

@@ -78,7 +78,9 @@ class Dem {
     void pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnostics* d, int* coord,
                     double* fmag);
     template <bool Record>
-    void finishForces(std::size_t i, ContactDiagnostics* d, double* fmag, bool kick);
+    void finishForces(std::size_t begin, std::size_t end, int nt, ContactDiagnostics* d,
+                      double* fmag, bool kick);
+    template <bool Record> Vec3 wallForces(std::size_t i, ContactDiagnostics* d, double* fmag);
     struct ForcePass {
         bool record = false;
     };
@@ -105,6 +107,8 @@ class Dem {
     std::vector<std::vector<int>> threadCoord_;
     std::vector<std::vector<double>> threadForceMag_;
     std::vector<ContactDiagnostics> partial_; // per thread, during a recorded evaluation
+    std::vector<const Vec3*> otherBuffer_;    // force buffers of threads 1.., and where they start
+    std::vector<std::size_t> otherStart_;
     // Particles that can touch a wall before the next neighbour-list build (those within
     // r + skin of one at the build): the others skip the wall loop. Refreshed whenever the list
     // was rebuilt (by anyone) or a wall moved.

@@ -8,6 +8,9 @@
 
 namespace granula {
 
+// Fewer particles than this are not worth a parallel region.
+constexpr std::size_t kParallelMin = 64;
+
 bool NeighborList::needsRebuild(const Particles& p) const {
     const std::size_t n = p.size();
     if (positionAtBuild_.size() != n || builds_ == 0) return true;
@@ -15,7 +18,7 @@ bool NeighborList::needsRebuild(const Particles& p) const {
     int rebuild = 0;
     const Vec3* x = p.position.data();
     const Vec3* x0 = positionAtBuild_.data();
-#pragma omp parallel for schedule(static) reduction(| : rebuild)
+#pragma omp parallel for schedule(static) reduction(| : rebuild) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i)
         if (norm2(x[i] - x0[i]) > limit2) rebuild = 1;
     return rebuild != 0;
@@ -87,7 +90,7 @@ void NeighborList::build(const Particles& p) {
             }
         }
     };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t c = 0;
         visit(i, [&](std::uint32_t) { ++c; });
@@ -95,7 +98,7 @@ void NeighborList::build(const Particles& p) {
     }
     for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
     neighbor.resize(offset[n]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t k = offset[i];
         visit(i, [&](std::uint32_t j) { neighbor[k++] = j; });
@@ -106,7 +109,7 @@ void NeighborList::build(const Particles& p) {
     shear.assign(neighbor.size(), Vec3{});
     flags.assign(neighbor.size(), 0);
     if (oldOffset_.size() == n + 1) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
         for (std::size_t i = 0; i < n; ++i) {
             std::uint32_t a = oldOffset_[i], b = offset[i];
             const std::uint32_t aEnd = oldOffset_[i + 1], bEnd = offset[i + 1];
