@@ -10,9 +10,21 @@ const std::vector<Validation>& validations() {
     static const std::vector<Validation> v = {
         {"dem", "DEM contact law: Hertz time, restitution, cohesive equilibrium, friction",
          validateDem},
+        {"capillary-energy",
+         "capillary force, paper 3.1: final speed after passing a flat surface, every surface mode",
+         validateCapillaryEnergy},
+        {"capillary-pinning",
+         "capillary force with drag, paper 3.2: pinned at r cos(Theta) or ejected, every mode",
+         validateCapillaryPinning},
         {"static-drop",
          "fluid: drop at rest, parasitic currents, Laplace jump and volume (30^3 to 120^3)",
          validateStaticDrop},
+        {"deformation", "fluid: VoF advection of a sphere in LeVeque's 3-D deformation field",
+         validateDeformation},
+        {"d2-law", "evaporation (eq. 12): a drying drop follows the d2-law and stays spherical",
+         validateD2Law},
+        {"oscillating-drop", "fluid: mode-2 drop oscillation against Lamb's frequency and damping",
+         validateOscillatingDrop},
     };
     return v;
 }
