@@ -91,6 +91,12 @@ int runFluidCase(const Case& c, const RunOptions& o) {
                    "dR^2/dt = {:.4e} m^2/s\n",
                    setup.evap.diffusion, setup.evap.surfaceVapour, setup.evap.ambientVapour,
                    setup.evap.d2Slope());
+    {
+        const TimeStepLimits l = s.timeStepLimits();
+        fmt::print("time step limits: capillary {:.4e} s, advective {:.4e} s (CFL {}), viscous: "
+                   "implicit, none\n",
+                   l.capillary, l.advective, s.options().cfl);
+    }
     const double v0 = s.liquidVolume();
     double evaporated = 0;
     StepReport last;
