@@ -1,6 +1,8 @@
 // Reduced deformation and d2-law validations (MODEL.md §3), and the vapour correlation.
 #include "evaporation/evaporation.hpp"
 #include "evaporation/vapour.hpp"
+#include "fluid/shapes.hpp"
+#include "fluid/vof_advection.hpp"
 #include "validation/validation.hpp"
 
 #include <gtest/gtest.h>
@@ -80,4 +82,31 @@ TEST(Evaporation, NeverAddsLiquidAndKeepsAlphaInRange) {
 
 TEST(FluidOscillatingDrop, ReducedFrequencyMatchesLamb) {
     expectAllPass(validateOscillatingDrop({scratch("granula_test_oscillating"), true}));
+}
+
+TEST(FluidVof, PeriodicTranslationReturnsTheSphere) {
+    // A sphere carried once across a periodic box (u = (1, 1, 0) box lengths per unit time)
+    // comes back to where it started: volume to round-off, shape within a few % (L1).
+    Grid g;
+    g.nx = g.ny = g.nz = 16;
+    g.dx = 1.0 / 16;
+    BoxBoundaries bc;
+    bc.fill(BoundaryKind::Periodic);
+    FaceVelocity u;
+    u.resize(16, 16, 16);
+    for (auto& v : u.c[0].data) v = 1.0;
+    for (auto& v : u.c[1].data) v = 1.0;
+    std::vector<double> alpha, alpha0;
+    fillSphere(g, {0.8, 0.3, 0.5}, 0.25, alpha0, 8); // straddles the x = 1 side
+    alpha = alpha0;
+    VofAdvection vof;
+    const int steps = 64; // CFL 0.25 per sweep
+    double clipped = 0;
+    for (int s = 0; s < steps; ++s) clipped += vof.advance(g, bc, u, 1.0 / steps, s, alpha).clipped;
+    double v0 = 0, v1 = 0, err = 0;
+    for (std::size_t c = 0; c < alpha.size(); ++c)
+        v0 += alpha0[c], v1 += alpha[c], err += std::abs(alpha[c] - alpha0[c]);
+    EXPECT_NEAR(v1 / v0, 1.0, 1e-13);
+    EXPECT_LT(clipped / v0, 1e-12);
+    EXPECT_LT(err / v0, 0.08);
 }

@@ -130,7 +130,7 @@ bool paraboloidCurvature(const CellAccess& A, int i, int j, int k, int reach, do
         const std::size_t cell = A.index(idx);
         if (!isInterfaceCell(A.alpha[cell])) return false;
         const int fa = A.fix(0, a), fb = A.fix(1, b), fc = A.fix(2, c);
-        const InterfacePlane p = reconstructPlane(g, A.alpha, fa, fb, fc);
+        const InterfacePlane p = reconstructPlane(g, A.alpha, fa, fb, fc, A.periodic);
         // Periodic neighbours: shift back next to the centre cell.
         const Vec3 shift((a - fa) * g.dx, (b - fb) * g.dx, (c - fc) * g.dx);
         const InterfacePolygon poly =

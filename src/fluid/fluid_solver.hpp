@@ -91,7 +91,7 @@ class FluidSolver {
     std::vector<Vec3> gradAlphaField() const;
     std::vector<Vec3> cellVelocity() const; // face velocities averaged to centres
     InterfacePlane plane(int i, int j, int k) const {
-        return reconstructPlane(grid_, alpha_, i, j, k);
+        return reconstructPlane(grid_, alpha_, i, j, k, periodic_);
     }
     const FaceVelocity& faceVelocity() const { return u_; }
     FaceVelocity& faceVelocityMutable() { return u_; }

@@ -203,12 +203,14 @@ InterfacePolygon cutPolygon(const InterfacePlane& plane, const Vec3& cellOrigin,
     return poly;
 }
 
-Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k) {
-    auto at = [&](int a, int b, int c) {
-        a = std::clamp(a, 0, g.nx - 1), b = std::clamp(b, 0, g.ny - 1),
-        c = std::clamp(c, 0, g.nz - 1);
-        return alpha[g.index(a, b, c)];
+Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k,
+                  const std::array<bool, 3>& periodic) {
+    const int n[3] = {g.nx, g.ny, g.nz};
+    auto fix = [&](int d, int v) {
+        if (periodic[d]) return v < 0 ? v + n[d] : (v >= n[d] ? v - n[d] : v);
+        return std::clamp(v, 0, n[d] - 1);
     };
+    auto at = [&](int a, int b, int c) { return alpha[g.index(fix(0, a), fix(1, b), fix(2, c))]; };
     static constexpr double w[3] = {1.0, 2.0, 1.0};
     Vec3 grad;
     for (int p = -1; p <= 1; ++p)
@@ -222,11 +224,20 @@ Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j,
     return len > 0 ? grad / len : Vec3(0, 0, 1);
 }
 
+Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k) {
+    return youngsNormal(g, alpha, i, j, k, {false, false, false});
+}
+
 InterfacePlane reconstructPlane(const Grid& g, const std::vector<double>& alpha, int i, int j,
-                                int k) {
-    const Vec3 n = youngsNormal(g, alpha, i, j, k);
+                                int k, const std::array<bool, 3>& periodic) {
+    const Vec3 n = youngsNormal(g, alpha, i, j, k, periodic);
     const Vec3 o = g.origin + Vec3(i * g.dx, j * g.dx, k * g.dx);
     return planeForFraction(n, alpha[g.index(i, j, k)], o, g.dx);
+}
+
+InterfacePlane reconstructPlane(const Grid& g, const std::vector<double>& alpha, int i, int j,
+                                int k) {
+    return reconstructPlane(g, alpha, i, j, k, {false, false, false});
 }
 
 } // namespace granula

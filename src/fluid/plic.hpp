@@ -11,6 +11,7 @@
 #include "core/grid.hpp"
 #include "core/vec3.hpp"
 
+#include <array>
 #include <vector>
 
 namespace granula {
@@ -37,6 +38,11 @@ InterfacePlane planeForFraction(const Vec3& normal, double alpha, const Vec3& ce
 // are clamped, i.e. zero gradient across the boundary).
 InterfacePlane reconstructPlane(const Grid& g, const std::vector<double>& alpha, int i, int j,
                                 int k);
+// The same where some axes are periodic (neighbours across them wrap instead of clamping).
+InterfacePlane reconstructPlane(const Grid& g, const std::vector<double>& alpha, int i, int j,
+                                int k, const std::array<bool, 3>& periodic);
+Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k,
+                  const std::array<bool, 3>& periodic);
 // Youngs' normal of cell (i,j,k): −(weighted) ∇α direction reversed so it points into the
 // liquid, unit length; (0,0,1) where the block is uniform.
 Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j, int k);

@@ -12,12 +12,13 @@ namespace {
 
 // Liquid volume (in cell volumes) leaving the donor cell through its face on side `side`
 // (+1: the face at the donor's upper edge along d), for a slab of width cfl*dx.
-double slabFlux(const Grid& g, const std::vector<double>& alpha, int i, int j, int k, int d,
-                int side, double cfl) {
+double slabFlux(const Grid& g, const std::vector<double>& alpha,
+                const std::array<bool, 3>& periodic, int i, int j, int k, int d, int side,
+                double cfl) {
     const double a = alpha[g.index(i, j, k)];
     if (a <= 0.0) return 0.0;
     if (a >= 1.0) return cfl;
-    const InterfacePlane plane = reconstructPlane(g, alpha, i, j, k);
+    const InterfacePlane plane = reconstructPlane(g, alpha, i, j, k, periodic);
     Vec3 lo = g.origin + Vec3(i * g.dx, j * g.dx, k * g.dx);
     Vec3 hi = lo + Vec3(g.dx, g.dx, g.dx);
     if (side > 0)
@@ -38,6 +39,9 @@ VofAdvectionStats VofAdvection::advance(const Grid& g, const BoxBoundaries& bc,
     for (std::size_t c = 0; c < g.cells(); ++c) centre_[c] = alpha[c] > 0.5;
     const double rdx = dt / g.dx;
     const bool big = g.cells() > kParallelCells;
+    const std::array<bool, 3> periodicAxes = {bc[0] == BoundaryKind::Periodic,
+                                              bc[2] == BoundaryKind::Periodic,
+                                              bc[4] == BoundaryKind::Periodic};
     for (int sweep = 0; sweep < 3; ++sweep) {
         const int d = int((stepIndex + sweep) % 3);
         const FaceComponent& ud = u.c[d];
@@ -62,8 +66,8 @@ VofAdvectionStats VofAdvection::advance(const Grid& g, const BoxBoundaries& bc,
                     int D[3] = {i, j, k}; // donor cell
                     if (vel > 0) D[d] -= 1;
                     D[d] = (D[d] + n[d]) % n[d];
-                    const double f = slabFlux(g, alpha, D[0], D[1], D[2], d, vel > 0 ? 1 : -1,
-                                              std::min(cfl, 1.0));
+                    const double f = slabFlux(g, alpha, periodicAxes, D[0], D[1], D[2], d,
+                                              vel > 0 ? 1 : -1, std::min(cfl, 1.0));
                     flux_[fidx(i, j, k)] = vel > 0 ? f : -f;
                 }
         st.maxCfl = std::max(st.maxCfl, maxCfl);
