@@ -124,8 +124,13 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
                    maxwell, s.steps());
         checks.push_back(makeCheck("30^3 with flow: dV/dt vs 4 pi R D dc/rho_l (rel.)",
                                    rate / maxwell - 1, 0.03));
-        checks.push_back(makeCheck("30^3 with flow: Ca at the end",
-                                   fp.liquidViscosity * s.maxSpeed() / fp.surfaceTension, 1e-3));
+        // The sink reshapes the interface every step; surface tension must keep it round.
+        const double shape =
+            sphericity(g, s.alpha(), centre, std::cbrt(3 * V1 / (4 * std::numbers::pi)));
+        fmt::print("  30^3 with flow: sphericity RMS {:.3f} cells, Ca {:.2e}\n", shape,
+                   fp.liquidViscosity * s.maxSpeed() / fp.surfaceTension);
+        checks.push_back(
+            makeCheck("30^3 with flow: sphericity, RMS radius deviation (cells)", shape, 0.1));
     }
     csv.close();
     plotSeries(o.outputDir / "d2_law.csv", o.outputDir / "d2_law.png",
