@@ -1,9 +1,17 @@
 // Cost of the capillary coupling in a DEM step (MODEL.md §2: "adds under 20 % to a DEM step
-// for a particle population that touches the surface"). A raft of table-2 particles in
-// contact (square lattice, overlap 0.05 r, heights scattered over +-0.4 r) straddles the plane
-// z = 0, so every particle is pierced by the surface; the same steps are timed without the
-// coupling hook and with it, for each surface mode (drag on, as the costlier setting).
-// Counter "particles_in_surface" confirms the population.
+// for a particle population that touches the surface"). The same steps are timed without the
+// coupling hook and with it, for each surface mode (capillary force only, as in the drying
+// runs; the flat surface z = 0, alpha on the paper's grid dx = 2 r), on two scenes of table-2
+// particles:
+//   raft:    a square lattice in contact (overlap 0.05 r, heights scattered over +-0.4 r),
+//            every particle pierced by the surface: the worst case;
+//   cluster: a cubic block of 16^3 particles in contact (simple cubic, overlap 0.05 r) that
+//            the surface cuts through its middle: one layer touches the surface, every
+//            particle is evaluated;
+//   wet:     the same cluster with the wet/dry cohesion rule on (alpha sampled at every
+//            contact point), as the DEM steps of a drying run are.
+// Counter "in_surface" gives the number of particles the surface acts on. On a shared machine
+// take the minimum over repetitions: --benchmark_repetitions=7 (docs/BENCHMARKS.md).
 #include "coupling/particle_surface_coupling.hpp"
 #include "fluid/plic.hpp"
 #include "particles/dem.hpp"
@@ -22,53 +30,94 @@ namespace {
 using namespace granula;
 
 constexpr double r = kTableTwoRadius;
-constexpr int kSide = 64; // 4096 particles
 
-struct Raft {
+struct Scene {
     std::unique_ptr<Dem> dem;
     Grid grid;
     std::vector<double> alpha;
 };
 
-const Raft& raft() {
-    static const Raft made = [] {
-        Raft f;
+// The liquid fraction of the flat surface z = 0 over the particles' extent.
+void flatAlpha(Scene& s) {
+    const auto& x = s.dem->particles().position;
+    Vec3 lo = x.front(), hi = x.front();
+    for (const auto& p : x)
+        for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+    Grid& g = s.grid;
+    g.dx = 2 * r;
+    g.origin = lo - Vec3(2 * g.dx, 2 * g.dx, 2 * g.dx);
+    g.nx = int(std::ceil((hi.x - g.origin.x) / g.dx)) + 2;
+    g.ny = int(std::ceil((hi.y - g.origin.y) / g.dx)) + 2;
+    g.nz = int(std::ceil((hi.z - g.origin.z) / g.dx)) + 2;
+    s.alpha.resize(g.cells());
+    const InterfacePlane plane{{0, 0, 1}, 0.0};
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i)
+                s.alpha[g.index(i, j, k)] =
+                    cutVolumeFraction(plane, g.origin + g.dx * Vec3(i, j, k), g.dx);
+}
+
+const Scene& raft() {
+    static const Scene made = [] {
+        Scene f;
         Particles p;
         std::mt19937_64 rng(11);
         std::uniform_real_distribution<double> u(-0.4, 0.4);
         const double a = 1.95 * r;
-        for (int j = 0; j < kSide; ++j)
-            for (int i = 0; i < kSide; ++i) p.add({i * a, j * a, u(rng) * r}, {}, r, 2000);
+        const int side = 64; // 4096 particles
+        for (int j = 0; j < side; ++j)
+            for (int i = 0; i < side; ++i) p.add({i * a, j * a, u(rng) * r}, {}, r, 2000);
         const Material m = tableTwoMaterial();
         f.dem = std::make_unique<Dem>(std::move(p), m, std::vector<Wall>{}, 0.2 * m.rayleighTime(r),
                                       0.2 * r);
-        // The liquid fraction of the flat surface z = 0 on the paper's grid, dx = 2 r.
-        f.grid.dx = 2 * r;
-        f.grid.nx = f.grid.ny = int(std::ceil(kSide * a / f.grid.dx)) + 2;
-        f.grid.nz = 8;
-        f.grid.origin = Vec3(-f.grid.dx, -f.grid.dx, -4 * f.grid.dx);
-        f.alpha.resize(f.grid.cells());
-        const InterfacePlane plane{{0, 0, 1}, 0.0};
-        for (int k = 0; k < f.grid.nz; ++k)
-            for (int j = 0; j < f.grid.ny; ++j)
-                for (int i = 0; i < f.grid.nx; ++i)
-                    f.alpha[f.grid.index(i, j, k)] = cutVolumeFraction(
-                        plane, f.grid.origin + f.grid.dx * Vec3(i, j, k), f.grid.dx);
+        flatAlpha(f);
         return f;
     }();
     return made;
 }
 
-// range(0): -1 no coupling, else the SurfaceMode; range(1): threads.
+const Scene& cluster() {
+    static const Scene made = [] {
+        Scene f;
+        Particles p;
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> u(-0.02, 0.02);
+        const double a = 1.95 * r;
+        const int side = 16; // 4096 particles, 6 contacts each inside
+        for (int k = 0; k < side; ++k)
+            for (int j = 0; j < side; ++j)
+                for (int i = 0; i < side; ++i)
+                    p.add(Vec3(i * a, j * a, (k - side / 2 + 0.3) * a) +
+                              r * Vec3(u(rng), u(rng), u(rng)),
+                          {}, r, 2000);
+        const Material m = tableTwoMaterial();
+        f.dem = std::make_unique<Dem>(std::move(p), m, std::vector<Wall>{}, 0.2 * m.rayleighTime(r),
+                                      0.2 * r);
+        flatAlpha(f);
+        return f;
+    }();
+    return made;
+}
+
+double contactsPerParticle(Dem& dem) {
+    dem.recordNextForces();
+    dem.computeForces();
+    return 2.0 * double(dem.diagnostics().contacts) / double(dem.particles().size());
+}
+
+// range(0): scene (0 raft, 1 cluster, 2 wet cluster); range(1): -1 no coupling, else the
+// SurfaceMode; range(2): threads.
 void DemStepWithCapillary(benchmark::State& state) {
-    const Raft& f = raft();
+    const Scene& f = state.range(0) == 0 ? raft() : cluster();
     Dem dem = *f.dem;
-    const int mode = int(state.range(0));
-    omp_set_num_threads(int(state.range(1)));
+    if (state.range(0) == 2) dem.setLiquidFraction({&f.grid, &f.alpha});
+    const int mode = int(state.range(1));
+    omp_set_num_threads(int(state.range(2)));
     CouplingParams c;
-    c.law = CapillaryLawParams::from(0.0707, std::numbers::pi / 3);
-    c.drag = true;
-    c.liquidViscosity = 0.1, c.gasViscosity = 2.4e-5;
+    // A tiny sigma keeps the configuration as it is while timing (the full force would throw
+    // the particles about within a few hundred steps); the work per particle is the same.
+    c.law = CapillaryLawParams::from(1e-9, std::numbers::pi / 3);
     Surface s = PlaneSurface{{0, 0, 0}, {0, 0, 1}};
     if (mode == int(SurfaceMode::AlphaGradient)) {
         AlphaGradientSurface a;
@@ -88,11 +137,15 @@ void DemStepWithCapillary(benchmark::State& state) {
         inSurface += q.surface && std::abs(q.h) < r;
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(dem.particles().size()));
-    state.counters["particles_in_surface"] = double(inSurface);
-    state.SetLabel(mode < 0 ? "no coupling" : surfaceModeName(SurfaceMode(mode)));
+    state.counters["in_surface"] = double(inSurface);
+    state.counters["contacts_per_particle"] = contactsPerParticle(dem);
+    static const char* scenes[] = {"raft, ", "cluster, ", "wet cluster, "};
+    state.SetLabel(std::string(scenes[state.range(0)]) +
+                   (mode < 0 ? "no coupling" : surfaceModeName(SurfaceMode(mode))));
 }
 BENCHMARK(DemStepWithCapillary)
-    ->ArgsProduct({{-1, 0, 1, 2}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {-1, 0, 1, 2}, {1}})
+    ->Iterations(1000) // the same steps for every variant: the packing evolves alike
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 

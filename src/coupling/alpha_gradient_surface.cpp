@@ -1,5 +1,6 @@
 #include "coupling/alpha_gradient_surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace granula {
@@ -29,27 +30,76 @@ void AlphaGradientSurface::update(const Grid& g, const std::vector<double>& alph
                 }
                 cells_[g.index(i, j, k)] = {alpha[g.index(i, j, k)], grad[0], grad[1], grad[2]};
             }
+    // A corner contributes where its |grad alpha| dx could reach the threshold: the
+    // interpolated gradient is a convex blend of the corners'.
+    near_.assign(g.cells(), 0);
+    const int sx = g.nx > 1, sy = g.ny > 1, sz = g.nz > 1;
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                bool any = false;
+                for (int c = 0; c < 8; ++c) {
+                    const int a = std::min(i + (c & 1) * sx, g.nx - 1);
+                    const int b = std::min(j + ((c >> 1) & 1) * sy, g.ny - 1);
+                    const int d = std::min(k + ((c >> 2) & 1) * sz, g.nz - 1);
+                    const CellValues& v = cells_[g.index(a, b, d)];
+                    any = any ||
+                          (std::abs(v.gx) + std::abs(v.gy) + std::abs(v.gz)) * g.dx > minGradientDx;
+                }
+                near_[g.index(i, j, k)] = any;
+            }
 }
 
-SurfaceSample AlphaGradientSurface::sample(const Vec3& x, double) const {
-    const TrilinearStencil s = trilinearStencil(grid_, x);
-    double alpha = 0.0, kappa = 0.0;
-    Vec3 grad;
-    for (int m = 0; m < 8; ++m) {
-        const CellValues& c = cells_[s.cell[m]];
-        const double w = s.weight[m];
-        alpha += w * c.alpha;
-        grad += w * Vec3(c.gx, c.gy, c.gz);
+// The trilinear interpolation of core/grid.hpp (same clamping at the boundary), written out
+// for the interleaved cells: the corner offsets are fixed strides and the eight corners are
+// blended by successive linear interpolation, four fields at once.
+SurfaceSample AlphaGradientSurface::sample(const Vec3& x, double, bool wantLiquidFraction) const {
+    const Grid& g = grid_;
+    const int n[3] = {g.nx, g.ny, g.nz};
+    const std::size_t stride[3] = {1, std::size_t(g.nx), std::size_t(g.nx) * g.ny};
+    std::size_t base = 0, step[3];
+    double f[3];
+    const double inv = 1.0 / g.dx; // hoisted by the compiler out of the particle loop
+    for (int c = 0; c < 3; ++c) {
+        const double u = std::clamp((x[c] - g.origin[c]) * inv - 0.5, 0.0, double(n[c] - 1));
+        const int i = std::min(int(u), std::max(n[c] - 2, 0));
+        f[c] = n[c] > 1 ? u - i : 0.0;
+        base += std::size_t(i) * stride[c];
+        step[c] = n[c] > 1 ? stride[c] : 0;
     }
-    if (curvature_)
-        for (int m = 0; m < 8; ++m) kappa += s.weight[m] * (*curvature_)[s.cell[m]];
+    auto lerp = [](const CellValues& a, const CellValues& b, double t) {
+        return CellValues{a.alpha + t * (b.alpha - a.alpha), a.gx + t * (b.gx - a.gx),
+                          a.gy + t * (b.gy - a.gy), a.gz + t * (b.gz - a.gz)};
+    };
+    const CellValues* c = cells_.data() + base;
+    const std::size_t sx = step[0], sy = step[1], sz = step[2];
+    if (!near_[base]) { // no surface here: only the liquid fraction, if wanted
+        SurfaceSample out;
+        if (wantLiquidFraction) {
+            auto mix = [](double a, double b, double t) { return a + t * (b - a); };
+            out.liquidFraction = mix(mix(mix(c[0].alpha, c[sx].alpha, f[0]),
+                                         mix(c[sy].alpha, c[sy + sx].alpha, f[0]), f[1]),
+                                     mix(mix(c[sz].alpha, c[sz + sx].alpha, f[0]),
+                                         mix(c[sz + sy].alpha, c[sz + sy + sx].alpha, f[0]), f[1]),
+                                     f[2]);
+        }
+        return out;
+    }
+    const CellValues y0 = lerp(lerp(c[0], c[sx], f[0]), lerp(c[sy], c[sy + sx], f[0]), f[1]);
+    const CellValues y1 =
+        lerp(lerp(c[sz], c[sz + sx], f[0]), lerp(c[sz + sy], c[sz + sy + sx], f[0]), f[1]);
+    const CellValues v = lerp(y0, y1, f[2]);
+    const double alpha = v.alpha;
+    const Vec3 grad(v.gx, v.gy, v.gz);
+    const double kappa = curvature_ ? interpolate(g, *curvature_, x) : 0.0;
     SurfaceSample out;
     out.liquidFraction = alpha;
-    const double g = norm(grad);
-    if (!(g * grid_.dx > minGradientDx)) return out;
+    const double gn = norm(grad);
+    if (!(gn * g.dx > minGradientDx)) return out;
     out.surface = true;
-    out.h = (alpha - 0.5) / g;
-    out.normal = grad / g;
+    out.h = (alpha - 0.5) / gn;
+    out.normal = grad / gn;
     out.curvature = kappa;
     return out;
 }

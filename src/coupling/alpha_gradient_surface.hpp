@@ -13,6 +13,7 @@
 #include "core/grid.hpp"
 #include "coupling/surface_sample.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace granula {
@@ -26,7 +27,7 @@ class AlphaGradientSurface {
     void update(const Grid& g, const std::vector<double>& alpha,
                 const std::vector<double>* curvature = nullptr);
 
-    SurfaceSample sample(const Vec3& x, double r) const;
+    SurfaceSample sample(const Vec3& x, double r, bool wantLiquidFraction = true) const;
     const Grid& grid() const { return grid_; }
 
   private:
@@ -37,6 +38,9 @@ class AlphaGradientSurface {
     Grid grid_;
     const std::vector<double>* curvature_ = nullptr;
     std::vector<CellValues> cells_;
+    // Per stencil base cell: whether any of its eight corners has a gradient above the
+    // threshold; where none has, there is no surface and the sample stops early.
+    std::vector<std::uint8_t> near_;
 };
 
 } // namespace granula

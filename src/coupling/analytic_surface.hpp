@@ -21,7 +21,7 @@ struct PlaneSurface {
     Vec3 point;
     Vec3 normal{0, 0, 1};
 
-    SurfaceSample sample(const Vec3& x, double r) const {
+    SurfaceSample sample(const Vec3& x, double r, bool = true) const {
         SurfaceSample s;
         s.surface = true;
         s.h = dot(x - point, normal);
@@ -36,7 +36,7 @@ struct SphereSurface {
     double radius = 0.0;
     bool liquidInside = true;
 
-    SurfaceSample sample(const Vec3& x, double r) const {
+    SurfaceSample sample(const Vec3& x, double r, bool = true) const {
         SurfaceSample s;
         const Vec3 d = x - centre;
         const double l = norm(d);

@@ -44,7 +44,11 @@ template <class S> void ParticleSurfaceCoupling::applyWith(const S& surface, Par
 #pragma omp parallel for schedule(static) if (n > 64)
     for (std::size_t i = 0; i < n; ++i) {
         const double r = rad[i];
-        const SurfaceSample s = surface.sample(x[i], r);
+        const SurfaceSample s = surface.sample(x[i], r, c.drag);
+        if (!s.surface && !c.drag) { // most particles of a drop: nothing acts on them
+            f[i] = Vec3{};
+            continue;
+        }
         double along = 0.0; // force along the normal
         if (s.surface) {
             if (c.capillary) along += capillaryForce(c.law, s.h, r);

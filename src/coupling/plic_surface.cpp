@@ -84,16 +84,17 @@ void PlicSurface::update(const Grid& g, const std::vector<double>& alpha,
             }
 }
 
-SurfaceSample PlicSurface::sample(const Vec3& x, double r) const {
+SurfaceSample PlicSurface::sample(const Vec3& x, double r, bool wantLiquidFraction) const {
     const Grid& g = grid_;
     SurfaceSample out;
-    out.liquidFraction = interpolate(g, *alpha_, x);
+    if (wantLiquidFraction) out.liquidFraction = interpolate(g, *alpha_, x);
     if (planes_.empty()) return out;
     if (r > (kNearReach - 0.5) * g.dx) return searchBlock(x, r, out);
+    const double inv = 1.0 / g.dx;
     auto cellOf = [&](const Vec3& p) {
-        const int i = std::clamp(int(std::floor((p.x - g.origin.x) / g.dx)), 0, g.nx - 1);
-        const int j = std::clamp(int(std::floor((p.y - g.origin.y) / g.dx)), 0, g.ny - 1);
-        const int k = std::clamp(int(std::floor((p.z - g.origin.z) / g.dx)), 0, g.nz - 1);
+        const int i = std::clamp(int(std::floor((p.x - g.origin.x) * inv)), 0, g.nx - 1);
+        const int j = std::clamp(int(std::floor((p.y - g.origin.y) * inv)), 0, g.ny - 1);
+        const int k = std::clamp(int(std::floor((p.z - g.origin.z) * inv)), 0, g.nz - 1);
         return g.index(i, j, k);
     };
     int p = nearest_[cellOf(x)];
@@ -101,6 +102,8 @@ SurfaceSample PlicSurface::sample(const Vec3& x, double r) const {
     // Walk to the plane of the cell that holds the foot point (one or two hops on a smooth
     // surface; bounded, since neighbouring planes can hand the foot back and forth).
     double h = signedDistance(planes_[std::size_t(p)], x);
+    // Far beyond the nearest plane: no force, whichever plane the walk would end on.
+    if (!wantLiquidFraction && std::abs(h) > r + g.dx) return out;
     for (int hop = 0; hop < 4; ++hop) {
         const int q = planeOf_[cellOf(x - h * planes_[std::size_t(p)].normal)];
         if (q < 0 || q == p) break;

@@ -26,7 +26,7 @@ class PlicSurface {
     void update(const Grid& g, const std::vector<double>& alpha,
                 const std::vector<double>* curvature = nullptr);
 
-    SurfaceSample sample(const Vec3& x, double r) const;
+    SurfaceSample sample(const Vec3& x, double r, bool wantLiquidFraction = true) const;
     const Grid& grid() const { return grid_; }
     std::size_t interfaceCells() const { return planes_.size(); }
     // Cells whose normal came from height functions (the rest used Youngs' normal).
