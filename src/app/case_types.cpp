@@ -9,6 +9,8 @@ const std::vector<CaseType>& caseTypes() {
     static const std::vector<CaseType> types = {
         {"dem", "particles only: the DEM engine with walls and body forces", declareDemCase,
          runDemCase, infoDemCase},
+        {"capillary", "one particle at a fixed liquid surface: capillary force, drag",
+         declareCapillaryCase, runCapillaryCase, infoCapillaryCase},
     };
     return types;
 }

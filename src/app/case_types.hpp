@@ -35,5 +35,8 @@ void declareCommonKeys(Schema& s);
 void declareDemCase(Schema& s);
 int runDemCase(const Case& c, const RunOptions& o);
 void infoDemCase(const Case& c);
+void declareCapillaryCase(Schema& s);
+int runCapillaryCase(const Case& c, const RunOptions& o);
+void infoCapillaryCase(const Case& c);
 
 } // namespace granula
