@@ -68,7 +68,8 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
     // started at several shifts of a fraction of a step (one run alone converges unevenly:
     // where the steps fall on the square-root onset of the force at |h| = r decides its
     // error), for the analytic plane and PLIC on the tilted one.
-    const std::vector<double> scales = {25, 50, 100, 200, 400};
+    const std::vector<double> scales =
+        o.reduced ? std::vector<double>{25, 50, 100} : std::vector<double>{25, 50, 100, 200, 400};
     const std::vector<double> convTheta =
         o.reduced ? std::vector<double>{60, 150} : std::vector<double>{0, 60, 120, 150, 180};
     const std::vector<double> convSpeed =

@@ -179,7 +179,7 @@ PinningResult pinningReference(const CapillaryLawParams& law, double eta) {
         return 2.0 * std::numbers::pi * r * sigma * std::sin(omega) * std::sin(omega + theta);
     };
     auto acc = [&](double h, double v) { return (force(h) - c * v) / m; };
-    const double dt = t0 / 4000.0, vRest = kRestSpeed * r / t0;
+    const double dt = t0 / 1000.0, vRest = kRestSpeed * r / t0;
     const double fRest = kRestForce * 2.0 * std::numbers::pi * r * sigma;
     double h = 0.0, v = 0.0, t = 0.0;
     PinningResult out;
@@ -206,7 +206,7 @@ double pinningThresholdViscosity(const CapillaryLawParams& law) {
     double lo = std::log(1e-4), hi = std::log(1.0);
     const bool ejectedLo = pinningReference(law, std::exp(lo)).ejected;
     if (ejectedLo == pinningReference(law, std::exp(hi)).ejected) return 0.0;
-    for (int i = 0; i < 30; ++i) {
+    for (int i = 0; i < 20; ++i) {
         const double mid = 0.5 * (lo + hi);
         (pinningReference(law, std::exp(mid)).ejected == ejectedLo ? lo : hi) = mid;
     }
