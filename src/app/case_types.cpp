@@ -11,6 +11,8 @@ const std::vector<CaseType>& caseTypes() {
          runDemCase, infoDemCase},
         {"capillary", "one particle at a fixed liquid surface: capillary force, drag",
          declareCapillaryCase, runCapillaryCase, infoCapillaryCase},
+        {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
+         declareFluidCase, runFluidCase, infoFluidCase},
     };
     return types;
 }

@@ -38,5 +38,8 @@ void infoDemCase(const Case& c);
 void declareCapillaryCase(Schema& s);
 int runCapillaryCase(const Case& c, const RunOptions& o);
 void infoCapillaryCase(const Case& c);
+void declareFluidCase(Schema& s);
+int runFluidCase(const Case& c, const RunOptions& o);
+void infoFluidCase(const Case& c);
 
 } // namespace granula
