@@ -313,6 +313,25 @@ TEST(Coupling, ApplyFillsEachParticleIndependently) {
     }
 }
 
+TEST(Coupling, PressureForcePushesOutOfADropOnlyWhenSwitchedOn) {
+    const double R = 250e-6;
+    const SphereSurface drop{{0, 0, 0}, R, true};
+    CouplingParams c;
+    c.capillary = false;
+    c.law = CapillaryLawParams::from(sigma, rad(60));
+    Particles p;
+    p.add({0, 0, R - 0.4 * r}, {}, r, 2000); // h = 0.4 r inside the drop
+    ParticleSurfaceCoupling off(c, drop);
+    off.apply(p);
+    EXPECT_EQ(norm(p.external[0]), 0.0);
+    c.pressure = true;
+    ParticleSurfaceCoupling on(c, drop);
+    on.apply(p);
+    // n points into the drop (-z here); the force -A_w sigma kappa n points out (+z).
+    EXPECT_NEAR(p.external[0].z, pi * (r * r - 0.16 * r * r) * sigma * 2 / R, 1e-12 * sigma * r);
+    EXPECT_NEAR(std::hypot(p.external[0].x, p.external[0].y), 0.0, 1e-20);
+}
+
 TEST(Coupling, SpreadReactionConservesMomentum) {
     Grid g;
     g.nx = g.ny = g.nz = 6;
