@@ -21,6 +21,12 @@ std::vector<std::string> StudyRun::overrides() const {
 namespace {
 
 std::string tomlText(const toml::node& n) {
+    // Numbers as a person writes them (0.00707, not 0.0070699999999999999): they name the runs.
+    if (auto f = n.as_floating_point()) {
+        std::string t = fmt::format("{:.12g}", f->get());
+        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+        return t;
+    }
     std::ostringstream s;
     n.visit([&](const auto& v) { s << v; });
     return s.str();
@@ -57,9 +63,9 @@ Study readStudy(const std::filesystem::path& file) {
     }
     for (const auto& [k, v] : t) {
         const std::string key(k.str());
-        if (key != "study" && key != "axes" && key != "rows" && key != "plot")
+        if (key != "study" && key != "axes" && key != "rows" && key != "plot" && key != "fixed")
             throw CaseError(key, fmt::format("{}: unknown table '{}'; a study has [study], [axes] "
-                                             "or [[rows]], and [plot]",
+                                             "or [[rows]], [fixed] and [plot]",
                                              where(v, file), key));
     }
     const auto* study = t["study"].as_table();
@@ -135,6 +141,20 @@ Study readStudy(const std::filesystem::path& file) {
             }
             st.runs.push_back(run);
         }
+    }
+    // [fixed]: case keys set the same way in every run (not part of the run names).
+    if (const auto* fixed = t["fixed"].as_table()) {
+        std::vector<std::pair<std::string, std::string>> common;
+        for (const auto& [k, v] : *fixed) {
+            if (v.is_table())
+                throw CaseError(std::string(k.str()),
+                                fmt::format("{}: [fixed] takes dotted keys in quotes, e.g. "
+                                            "\"drag.enabled\" = true",
+                                            where(v, file)));
+            common.emplace_back(std::string(k.str()), tomlText(v));
+        }
+        for (auto& run : st.runs) run.values.insert(run.values.end(), common.begin(), common.end());
+        for (const auto& [k, v] : common) st.fixed.push_back(k);
     }
     if (const auto* plot = t["plot"].as_table()) {
         st.hasPlot = true;

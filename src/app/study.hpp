@@ -29,7 +29,8 @@ struct Study {
     std::filesystem::path file;
     std::filesystem::path baseCase;
     std::string title;
-    std::vector<std::string> keys; // the varied keys, in file order
+    std::vector<std::string> keys;  // the varied keys (sorted by name)
+    std::vector<std::string> fixed; // keys set alike in every run
     std::vector<StudyRun> runs;
     bool hasPlot = false;
     StudyPlot plot;

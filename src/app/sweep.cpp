@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fcntl.h>
 #include <fstream>
 #include <map>
@@ -160,6 +161,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "# " << st.title << "\n\n"
        << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished.\n\n", st.file.string(),
                       st.baseCase.string(), st.runs.size(), done);
+    if (!st.runs.empty() && !st.fixed.empty()) {
+        md << "Set in every run:";
+        for (const auto& [k, v] : st.runs[0].values)
+            if (std::find(st.fixed.begin(), st.fixed.end(), k) != st.fixed.end())
+                md << " `" << k << " = " << v << "`";
+        md << "\n\n";
+    }
     if (figs) {
         md << "![" << st.plot.y << " versus " << st.plot.x << "](packing_density.png)\n\n"
            << "![cross-sections](cross_sections.png)\n\n";
@@ -171,7 +179,9 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "\n";
     for (std::size_t i = 0; i < st.runs.size(); ++i) {
         md << "| [" << st.runs[i].name << "](" << st.runs[i].name << "/) |";
-        for (const auto& [k, v] : st.runs[i].values) md << " " << v << " |";
+        for (const auto& k : st.keys)
+            for (const auto& [rk, v] : st.runs[i].values)
+                if (rk == k) md << " " << v << " |";
         auto get = [&](const char* f) {
             auto it = results[i].find(f);
             return it == results[i].end() ? std::string("—") : it->second;
