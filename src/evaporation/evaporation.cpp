@@ -11,7 +11,7 @@ namespace granula {
 EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
                                   const std::vector<double>& kappa,
                                   const std::vector<std::uint8_t>& hasKappa,
-                                  const EvaporationParams& p, double dt) {
+                                  const EvaporationParams& p, double dt, double fallbackCurvature) {
     EvaporationStats st;
     const double dc = p.surfaceVapour - p.ambientVapour;
     if (dc <= 0 || p.diffusion <= 0) return st;
@@ -30,7 +30,7 @@ EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
                     const std::size_t nb = g.index(a, q, r);
                     if (hasKappa[nb]) s += kappa[nb], ++m;
                 }
-        return m ? s / m : 0.0;
+        return m ? s / m : fallbackCurvature;
     };
     // Sinks per face (in α units of a cell), computed from α before any cell changes so that
     // the loop order does not matter. Each face's liquid is taken from the emptier of its two
