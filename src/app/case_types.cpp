@@ -40,15 +40,7 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
     declareCommonKeys(typeOnly);
     std::string type;
     {
-        toml::table t;
-        try {
-            t = toml::parse_file(file.string());
-        } catch (const toml::parse_error& e) {
-            throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
-                                            e.source().begin.line, e.description()));
-        } catch (const std::exception&) {
-            throw CaseError("", fmt::format("cannot read case file '{}'", file.string()));
-        }
+        const toml::table t = readTomlFile(file, "case file");
         if (auto v = t["simulation"]["type"].value<std::string>()) type = *v;
         for (const auto& o : overrides)
             if (o.rfind("simulation.type=", 0) == 0) type = o.substr(16);

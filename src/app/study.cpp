@@ -52,15 +52,7 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
 Study readStudy(const std::filesystem::path& file) {
     Study st;
     st.file = file;
-    toml::table t;
-    try {
-        t = toml::parse_file(file.string());
-    } catch (const toml::parse_error& e) {
-        throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
-                                        e.source().begin.line, e.description()));
-    } catch (const std::exception&) {
-        throw CaseError("", fmt::format("cannot read study file '{}'", file.string()));
-    }
+    const toml::table t = readTomlFile(file, "study file");
     for (const auto& [k, v] : t) {
         const std::string key(k.str());
         if (key != "study" && key != "axes" && key != "rows" && key != "plot" && key != "fixed")

@@ -487,6 +487,17 @@ Case parseCase(const std::string& text, const std::string& sourceName, const Sch
     return b.build(root, schema, "");
 }
 
+toml::table readTomlFile(const std::filesystem::path& file, const std::string& what) {
+    try {
+        return toml::parse_file(file.string());
+    } catch (const toml::parse_error& e) {
+        throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
+                                        e.source().begin.line, e.description()));
+    } catch (const std::exception&) {
+        throw CaseError("", fmt::format("cannot read {} '{}'", what, file.string()));
+    }
+}
+
 Case loadCase(const std::filesystem::path& file, const Schema& schema,
               const std::vector<std::string>& overrides) {
     std::ifstream in(file);

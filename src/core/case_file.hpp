@@ -6,6 +6,8 @@
 #include "core/error.hpp"
 #include "core/vec3.hpp"
 
+#include <toml++/toml.h>
+
 #include <deque>
 #include <filesystem>
 #include <limits>
@@ -119,6 +121,10 @@ Case loadCase(const std::filesystem::path& file, const Schema& schema,
               const std::vector<std::string>& overrides = {});
 
 std::string formatValue(const CaseValue& v);
+
+// Reads and parses a TOML file (a case or a study); a syntax error names the line. `what`
+// names the file's role in the message ("case file", "study file").
+toml::table readTomlFile(const std::filesystem::path& file, const std::string& what);
 std::size_t editDistance(const std::string& a, const std::string& b);
 
 } // namespace granula
