@@ -108,8 +108,10 @@ int runFluidCase(const Case& c, const RunOptions& o) {
     record();
     snap();
     // The last state that passed the checks, written if the run blows up.
-    std::vector<double> goodAlpha = s.alpha();
+    std::vector<double> goodAlpha = s.alpha(), goodP = s.pressure();
+    FaceVelocity goodU = s.faceVelocity();
     double goodTime = 0;
+    long goodSteps = 0;
     Progress progress(endTime);
     double nextOut = outEvery, nextHist = histEvery;
     while (s.time() < endTime * (1 - 1e-12)) {
@@ -127,18 +129,24 @@ int runFluidCase(const Case& c, const RunOptions& o) {
         // A step far beyond its stable limit shows as a non-finite or CFL > 1 velocity.
         if (!std::isfinite(umax) || umax * dt / g.dx > 1.0 || !std::isfinite(s.liquidVolume())) {
             const std::filesystem::path file = o.outputDir / "last_good.vti";
+            const long steps = s.steps();
+            const double t = s.time();
             s.alphaMutable() = goodAlpha;
+            s.faceVelocityMutable() = goodU;
+            s.restoreState(goodTime, goodSteps, goodP);
+            s.interfaceChanged();
             writeFields(file);
             throw SimulationError(fmt::format(
                 "blow-up at step {} (t = {:.6e} s): max |u| = {:.3g} m/s (CFL {:.3g}); the "
-                "liquid fraction at the last good record (t = {:.6e} s) is in {}; try a smaller "
+                "state at the last good record (t = {:.6e} s) is in {}; try a smaller "
                 "solver.capillary_factor or solver.cfl",
-                s.steps(), s.time(), umax, umax * dt / g.dx, goodTime, file.string()));
+                steps, t, umax, umax * dt / g.dx, goodTime, file.string()));
         }
         const bool done = s.time() >= endTime * (1 - 1e-12);
         if (s.time() >= nextHist * (1 - 1e-9) || done) {
             record();
-            goodAlpha = s.alpha(), goodTime = s.time();
+            goodAlpha = s.alpha(), goodP = s.pressure(), goodU = s.faceVelocity();
+            goodTime = s.time(), goodSteps = s.steps();
             while (nextHist <= s.time() * (1 + 1e-12)) nextHist += histEvery;
         }
         if (s.time() >= nextOut * (1 - 1e-9) || done) {
