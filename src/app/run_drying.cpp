@@ -238,6 +238,13 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         "{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {} ({:.3g} DEM particle-steps/s)\n",
         dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
         formatDuration(wall), dem.steps() * double(n) / wall);
+    const auto& tm = run.timing();
+    // The coupling runs inside the DEM sub-steps: the DEM's own share is the difference.
+    fmt::print("where the time went: fluid {:.1f} s, DEM {:.1f} s, coupling forces and their "
+               "reaction {:.1f} s, surface update {:.1f} s, evaporation {:.1f} s, the rest "
+               "(output, checks) {:.1f} s\n",
+               tm.fluid, tm.dem - tm.coupling, tm.coupling, tm.transfer, tm.evaporation,
+               wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
                            RunFacts{fluid.time(), wall, run.liquidLeft()});

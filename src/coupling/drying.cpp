@@ -3,6 +3,7 @@
 #include "coupling/grid_transfer.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -42,10 +43,18 @@ void DryingRun::updateSurface() {
     dem_->setLiquidFraction({&fluid_->grid(), &fluid_->alpha()});
 }
 
+namespace {
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+} // namespace
+
 void DryingRun::couplingForces(Particles& p) {
+    const auto t0 = std::chrono::steady_clock::now();
     coupling_.apply(p);
     spreadReaction(fluid_->grid(), p, reaction_);
     for (const auto& f : p.external) couplingSum_ += f;
+    timing_.coupling += seconds(t0);
 }
 
 DryingStepReport DryingRun::step(double maxDt) {
@@ -53,6 +62,7 @@ DryingStepReport DryingRun::step(double maxDt) {
     // 1. time step
     r.dt = std::min(fluid_->stableTimeStep(), maxDt);
     r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
+    auto t0 = std::chrono::steady_clock::now();
     // 2. evaporation
     if (evaporation_) {
         // Where a cell has no curvature estimate, the curvature of the equivalent sphere; and
@@ -73,15 +83,22 @@ DryingStepReport DryingRun::step(double maxDt) {
         }
         fluid_->interfaceChanged();
     }
+    timing_.evaporation += seconds(t0);
+    t0 = std::chrono::steady_clock::now();
     // 3. the fluid step, with the reaction of the previous step's coupling forces
     r.fluid = fluid_->step(r.dt);
+    timing_.fluid += seconds(t0);
+    t0 = std::chrono::steady_clock::now();
     // 4. fluid -> particles
     updateSurface();
+    timing_.transfer += seconds(t0);
+    t0 = std::chrono::steady_clock::now();
     // 5. DEM sub-steps, coupling forces at every one
     std::fill(reaction_.begin(), reaction_.end(), Vec3{});
     couplingSum_ = Vec3{};
     dem_->setDt(r.dt / r.substeps);
     for (int s = 0; s < r.substeps; ++s) dem_->step();
+    timing_.dem += seconds(t0);
     // 6. particles -> fluid: the mean over the sub-steps
     const double w = 1.0 / r.substeps;
     auto& f = fluid_->volumeForce();

@@ -56,6 +56,11 @@ class DryingRun {
     Vec3 lastCouplingForce() const { return couplingForce_; }
     Vec3 lastReactionForce() const;
     double demTimeStep() const { return demDt_; }
+    // Wall seconds spent so far in each part of the step (the coupling is inside the DEM).
+    struct Timing {
+        double evaporation = 0, fluid = 0, dem = 0, coupling = 0, transfer = 0;
+    };
+    const Timing& timing() const { return timing_; }
     void setInitialLiquidVolume(double v) { initialVolume_ = v; } // restart
 
   private:
@@ -73,6 +78,7 @@ class DryingRun {
     std::vector<Vec3> cellVelocity_;
     std::vector<Vec3> reaction_; // spread reaction, summed over the sub-steps of a step
     Vec3 couplingSum_, couplingForce_;
+    Timing timing_;
 };
 
 } // namespace granula
