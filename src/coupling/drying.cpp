@@ -11,10 +11,10 @@ namespace granula {
 
 DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> dem,
                      ParticleSurfaceCoupling coupling, bool evaporation, EvaporationParams evap,
-                     double demTimeStep)
+                     double demTimeStep, bool reactionToLiquid)
     : fluid_(std::move(fluid)), dem_(std::move(dem)), coupling_(std::move(coupling)),
       evaporation_(evaporation), evap_(evap), demDt_(demTimeStep),
-      initialVolume_(fluid_->liquidVolume()) {
+      reactionToLiquid_(reactionToLiquid), initialVolume_(fluid_->liquidVolume()) {
     const Grid& g = fluid_->grid();
     reaction_.assign(g.cells(), Vec3{});
     for (const auto& x : dem_->particles().position)
@@ -52,7 +52,10 @@ double seconds(std::chrono::steady_clock::time_point since) {
 void DryingRun::couplingForces(Particles& p) {
     const auto t0 = std::chrono::steady_clock::now();
     coupling_.apply(p);
-    spreadReaction(fluid_->grid(), p, reaction_);
+    if (reactionToLiquid_)
+        spreadReactionToLiquid(fluid_->grid(), p, fluid_->alpha(), reaction_);
+    else
+        spreadReaction(fluid_->grid(), p, reaction_);
     for (const auto& f : p.external) couplingSum_ += f;
     timing_.coupling += seconds(t0);
 }

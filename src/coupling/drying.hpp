@@ -36,7 +36,7 @@ class DryingRun {
   public:
     DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> dem,
               ParticleSurfaceCoupling coupling, bool evaporation, EvaporationParams evap,
-              double demTimeStep);
+              double demTimeStep, bool reactionToLiquid = false);
 
     DryingStepReport step(double maxDt);
 
@@ -73,6 +73,7 @@ class DryingRun {
     bool evaporation_;
     EvaporationParams evap_;
     double demDt_;
+    bool reactionToLiquid_;
     double initialVolume_;
     Vec3 centre_;
     std::vector<Vec3> cellVelocity_;

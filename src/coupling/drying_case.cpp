@@ -11,6 +11,11 @@ void declareDryingKeys(Schema& s) {
     s.real("drying.end_liquid_fraction", "", "the drop is dry below this fraction of its liquid")
         .range(0.0, 1.0, true, true)
         .defaultsTo(1e-3);
+    s.text("coupling.reaction_weights",
+           "how the particles' reaction is spread on the grid: trilinear (MODEL.md eq. 13, the "
+           "interpolation weights) or liquid (the same weights times alpha: onto the liquid only)")
+        .oneOf({"trilinear", "liquid"})
+        .defaultsTo(std::string("trilinear"));
     s.real("evaporation.speedup", "", "factor on the evaporation rate (saves time; see docs)")
         .range(1.0, 100.0)
         .defaultsTo(1.0);
@@ -43,9 +48,9 @@ DryingSetup buildDrying(const Case& c) {
     }
     EvaporationParams evap = b.fluid.evap;
     evap.diffusion *= c.real("evaporation.speedup");
-    b.run = std::make_unique<DryingRun>(std::move(b.fluid.solver), std::move(b.dem.dem),
-                                        ParticleSurfaceCoupling(params, surface),
-                                        b.fluid.evaporation, evap, b.dem.dt);
+    b.run = std::make_unique<DryingRun>(
+        std::move(b.fluid.solver), std::move(b.dem.dem), ParticleSurfaceCoupling(params, surface),
+        b.fluid.evaporation, evap, b.dem.dt, c.text("coupling.reaction_weights") == "liquid");
     return b;
 }
 

@@ -12,4 +12,19 @@ void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceD
     }
 }
 
+void spreadReactionToLiquid(const Grid& g, const Particles& p, const std::vector<double>& alpha,
+                            std::vector<Vec3>& forceDensity) {
+    if (forceDensity.size() != g.cells()) forceDensity.assign(g.cells(), Vec3{});
+    const double invV = 1.0 / g.cellVolume();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        TrilinearStencil s = trilinearStencil(g, p.position[i]);
+        double sum = 0.0;
+        for (int m = 0; m < 8; ++m) sum += s.weight[m] * alpha[s.cell[m]];
+        if (sum > 1e-12)
+            for (int m = 0; m < 8; ++m) s.weight[m] *= alpha[s.cell[m]] / sum;
+        const Vec3 f = -invV * p.external[i];
+        for (int m = 0; m < 8; ++m) forceDensity[s.cell[m]] += s.weight[m] * f;
+    }
+}
+
 } // namespace granula

@@ -25,4 +25,12 @@ inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, con
 // (one Vec3 per cell, resized if needed). Serial: called once per fluid step, O(particles).
 void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity);
 
+// The same, with the trilinear weights multiplied by the liquid fraction of each cell and
+// renormalised (w_c alpha_c / sum w alpha): the reaction goes to the liquid the particle pulls
+// on, not to the gas beside it, and still sums to minus the particle's force. Where none of
+// the eight cells holds liquid, the plain weights. (An option, not MODEL.md's default: see
+// docs/VALIDATION.md, "Coupled drying".)
+void spreadReactionToLiquid(const Grid& g, const Particles& p, const std::vector<double>& alpha,
+                            std::vector<Vec3>& forceDensity);
+
 } // namespace granula
