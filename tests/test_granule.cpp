@@ -179,3 +179,17 @@ TEST(Granule, RadialProfileOfAUniformBlock) {
     ASSERT_EQ(bins.size(), 5u);
     for (int k = 1; k < 5; ++k) EXPECT_NEAR(bins[k].solidFraction, kPi / 6, 0.02) << k;
 }
+
+TEST(Granule, PairNearTheOriginIsCountedOnce) {
+    // Cells (0,0,0) and (0,1,-1) hold the two spheres: neighbour cells whose hash keys
+    // coincide with another neighbour's must not bring a particle twice.
+    const double h = 2 * r * (1 + 1e-9);
+    const std::vector<Vec3> x = {{0.1 * h, 0.1 * h, 0.1 * h}, {0.1 * h, 1.05 * h, -0.05 * h}};
+    const std::vector<double> rad = {r, r};
+    const double d = norm(x[0] - x[1]);
+    ASSERT_LT(d, 2 * r);
+    EXPECT_NEAR(unionVolume(x, rad), 2 * 4.0 / 3 * kPi * r * r * r - lensVolume(r, r, d), 1e-30);
+    const auto m = measureGranule(x, rad);
+    EXPECT_EQ(m.granule, 2u);
+    EXPECT_NEAR(m.meanCoordination, 1.0, 1e-12);
+}

@@ -29,18 +29,25 @@ void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&
         cells.emplace(key(cell(x[i], 0), cell(x[i], 1), cell(x[i], 2)), i);
     for (std::uint32_t i = 0; i < x.size(); ++i) {
         const long ci = cell(x[i], 0), cj = cell(x[i], 1), ck = cell(x[i], 2);
+        // Two of the 27 neighbour cells can share a hash key: visit each key once, or their
+        // particles would be counted twice.
+        long keys[27];
+        int nk = 0;
         for (long a = -1; a <= 1; ++a)
             for (long b = -1; b <= 1; ++b)
-                for (long c = -1; c <= 1; ++c) {
-                    auto range = cells.equal_range(key(ci + a, cj + b, ck + c));
-                    for (auto it = range.first; it != range.second; ++it) {
-                        const std::uint32_t j = it->second;
-                        if (j <= i) continue;
-                        // Hash collisions can bring far cells: the distance test filters them.
-                        const double d = norm(x[i] - x[j]);
-                        if (d <= (r[i] + r[j]) * kTouch) f(i, j, d);
-                    }
-                }
+                for (long c = -1; c <= 1; ++c) keys[nk++] = key(ci + a, cj + b, ck + c);
+        std::sort(keys, keys + nk);
+        nk = int(std::unique(keys, keys + nk) - keys);
+        for (int q = 0; q < nk; ++q) {
+            auto range = cells.equal_range(keys[q]);
+            for (auto it = range.first; it != range.second; ++it) {
+                const std::uint32_t j = it->second;
+                if (j <= i) continue;
+                // Hash collisions can bring far cells: the distance test filters them.
+                const double d = norm(x[i] - x[j]);
+                if (d <= (r[i] + r[j]) * kTouch) f(i, j, d);
+            }
+        }
     }
 }
 
