@@ -193,3 +193,13 @@ TEST(Granule, PairNearTheOriginIsCountedOnce) {
     EXPECT_EQ(m.granule, 2u);
     EXPECT_NEAR(m.meanCoordination, 1.0, 1e-12);
 }
+
+TEST(Granule, RadialProfileCountsOverlapsOnce) {
+    // Two spheres overlapping by a quarter radius: the profile's solid adds up to their union.
+    const std::vector<Vec3> x = {{-0.875 * r, 0, 0}, {0.875 * r, 0, 0}};
+    const std::vector<double> rad = {r, r};
+    double solid = 0;
+    for (const auto& b : radialProfile(x, rad, {0, 0, 0}, 0.5 * r, 3 * r))
+        solid += b.solidFraction * 4.0 / 3 * kPi * (std::pow(b.outer, 3) - std::pow(b.inner, 3));
+    EXPECT_NEAR(solid / unionVolume(x, rad), 1.0, 1e-12);
+}

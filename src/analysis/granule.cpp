@@ -133,7 +133,8 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
         ++contacts;
         const double lens = lensVolume(r[i], r[j], d);
         m.solidVolume -= lens;
-        lenses.push_back({0.5 * (x[i] + x[j]), lens});
+        const Vec3 n = (x[j] - x[i]) / d;
+        lenses.push_back({x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * n, lens});
     });
     m.meanCoordination = 2.0 * double(contacts) / double(x.size());
 
@@ -169,6 +170,15 @@ std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vect
         const double s = norm(x[i] - centre);
         for (int k = 1; k <= n; ++k) inBall[k] += sphereInBallVolume(r[i], s, k * width);
     }
+    // Overlaps are counted once: each lens is taken out of the balls that hold its contact
+    // point (with overlaps of a quarter radius they are several per cent of the solid).
+    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) {
+        const Vec3 u = (x[j] - x[i]) / d;
+        const Vec3 contact = x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * u;
+        const double s = norm(contact - centre), lens = lensVolume(r[i], r[j], d);
+        for (int k = 1; k <= n; ++k)
+            if (s < k * width) inBall[k] -= lens;
+    });
     for (int k = 0; k < n; ++k) {
         bins[k].inner = k * width;
         bins[k].outer = (k + 1) * width;

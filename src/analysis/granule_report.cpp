@@ -48,10 +48,11 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
             p << fmt::format("{:.6g},{:.6g},{:.6g}\n", b.inner, b.outer, b.solidFraction);
     }
     {
-        // Slab |z - z_com| < 2 r (two diameters thick), coordinates relative to the centre.
+        // Slab |z - z_com| < 2 r (two diameters thick) of the granule (strays left out, as in
+        // every figure of MODEL.md §5), coordinates relative to the centre of mass.
         std::ofstream c(dir / "cross_section.csv");
         c << "x,y,z,radius\n";
-        for (std::size_t i = 0; i < x.size(); ++i) {
+        for (auto i : largestCluster(x, r)) {
             const Vec3 d = x[i] - m.centreOfMass;
             if (std::abs(d.z) < 2.0 * rMean)
                 c << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g}\n", d.x, d.y, d.z, r[i]);
