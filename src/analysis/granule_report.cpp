@@ -33,6 +33,7 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
         j << fmt::format("  \"centre_of_mass\": [{:.6g}, {:.6g}, {:.6g}],\n", m.centreOfMass.x,
                          m.centreOfMass.y, m.centreOfMass.z);
         if (facts.liquidLeft) j << fmt::format("  \"liquid_left\": {:.6g},\n", *facts.liquidLeft);
+        if (facts.dry) j << fmt::format("  \"dry\": {},\n", *facts.dry ? 1 : 0);
         j << fmt::format("  \"simulated_time\": {:.6g},\n", facts.simulatedTime);
         j << fmt::format("  \"wall_time\": {:.6g}\n", facts.wallTime);
         j << "}\n";

@@ -13,6 +13,7 @@ struct RunFacts {
     double simulatedTime = 0;
     double wallTime = 0;
     std::optional<double> liquidLeft; // fraction of the initial liquid volume
+    std::optional<bool> dry;          // a drying run: did it end dry (or at its end time)?
 };
 
 GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::vector<Vec3>& x,

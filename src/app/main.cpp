@@ -117,16 +117,27 @@ int main(int argc, char** argv) {
                 return 0;
             }
             RunOptions o;
-            o.outputDir = outDir.empty() ? (restart ? std::filesystem::path(caseFile).parent_path()
-                                                    : defaultOutput(caseFile))
-                                         : std::filesystem::path(outDir);
+            // A restart continues in the run's own directory: -o, or the folder of its case.toml.
+            o.outputDir = !outDir.empty() ? std::filesystem::path(outDir)
+                          : restart       ? std::filesystem::path(caseFile).parent_path()
+                                          : defaultOutput(caseFile);
             o.threads = threads;
             o.overrides = overrides;
             o.restart = restart;
+            if (restart && !std::filesystem::exists(o.outputDir / "checkpoint.bin"))
+                throw CaseError("",
+                                fmt::format("--restart: no checkpoint.bin in {} (give the run's "
+                                            "directory with -o, or its case.toml)",
+                                            o.outputDir.string()));
             std::filesystem::create_directories(o.outputDir);
-            {
+            // A restart keeps the case the run started with; --set changes are printed.
+            if (!restart) {
                 std::ofstream resolved(o.outputDir / "case.toml");
                 resolved << "# resolved from " << caseFile << "\n" << c.toToml();
+            } else if (!overrides.empty()) {
+                std::string list;
+                for (const auto& v : overrides) list += " " + v;
+                fmt::print("restart with changed keys:{}\n", list);
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());

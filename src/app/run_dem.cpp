@@ -192,7 +192,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
                dem.neighbors().builds());
     const auto g = writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                                      RunFacts{dem.time(), wall, std::nullopt});
+                                      RunFacts{dem.time(), wall, std::nullopt, std::nullopt});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
                "{:.4g} m\n",
                g.granule, g.strays, g.packingDensityHull, g.outerRadius);

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 namespace granula {
@@ -43,8 +44,9 @@ void infoDryingCase(const Case& c) {
                double(n) * std::pow(r / sphere.radius, 3));
     fmt::print("  Rayleigh time            {:.4e} s\n", tR);
     fmt::print("  DEM time step            {:.4e} s  ({:.3f} Rayleigh times)\n", dt, dt / tR);
-    fmt::print("  drying time (d2-law)     {:.4g} s with speed-up {:g}: ~{:.3g} DEM steps\n", tDry,
-               speedup, tDry / dt);
+    if (c.boolean("evaporation.enabled") && e.d2Slope() < 0)
+        fmt::print("  drying time, speed-up {:g}  {:.4g} s, ~{:.3g} DEM steps\n", speedup, tDry,
+                   tDry / dt);
 }
 
 int runDryingCase(const Case& c, const RunOptions& o) {
@@ -145,6 +147,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     std::vector<Vec3> goodX = dem.particles().position;
     std::vector<double> goodAlpha = fluid.alpha();
     double goodTime = fluid.time();
+    std::function<void(const std::string&)> blowUp;
     auto check = [&]() {
         std::string what;
         const auto& p = dem.particles();
@@ -163,6 +166,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             goodX = p.position, goodAlpha = fluid.alpha(), goodTime = fluid.time();
             return;
         }
+        blowUp(what);
+    };
+    blowUp = [&](const std::string& what) {
         dem.particles().position = goodX;
         fluid.alphaMutable() = goodAlpha;
         snaps.writeFile(o.outputDir / "last_good.vtu", dem, ContactDiagnostics{});
@@ -199,12 +205,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         const double leftBefore = run.liquidLeft();
         // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
         // of a step are those of its first sub-step, close enough for a history.
-        last = run.step(maxDt);
+        try {
+            last = run.step(maxDt);
+        } catch (const SimulationError&) {
+            throw;
+        } catch (const std::runtime_error& e) { // e.g. non-finite positions in the neighbour list
+            blowUp(e.what());
+        }
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
+        check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
         if (hist || out) {
-            check();
             record(out);
             while (nextHist <= fluid.time() * (1 + 1e-12)) nextHist += histEvery;
             while (nextOut <= fluid.time() * (1 + 1e-12)) nextOut += outEvery;
@@ -247,7 +259,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                           RunFacts{fluid.time(), wall, run.liquidLeft()});
+                           RunFacts{fluid.time(), wall, run.liquidLeft(), dry()});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

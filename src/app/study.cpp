@@ -181,6 +181,14 @@ Study readStudy(const std::filesystem::path& file) {
             throw CaseError("plot.x",
                             fmt::format("{}: [plot] needs x, one of the axes", file.string()));
     }
+    // Run names come from the last part of each key: two runs must not share a directory.
+    for (std::size_t i = 0; i < st.runs.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (st.runs[i].name == st.runs[j].name)
+                throw CaseError(st.keys.empty() ? "axes" : st.keys.front(),
+                                fmt::format("{}: two runs would share the name {} (keys with the "
+                                            "same last part, or a repeated row)",
+                                            file.string(), st.runs[i].name));
     // Check every run against the base case's schema before anything runs.
     for (const auto& run : st.runs) {
         Schema schema;

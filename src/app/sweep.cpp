@@ -110,8 +110,10 @@ std::string slurmScript(const Study& st, const std::filesystem::path& dir,
       << "dir=" << shellQuote(absDir.string()) << "/$run\n"
       << "[ -f \"$dir/granule.json\" ] && { echo \"$run finished already\"; exit 0; }\n"
       << "restart=(); [ -f \"$dir/checkpoint.bin\" ] && restart=(--restart)\n"
+      << "# (the ${a[@]+...} form keeps empty arrays legal under set -u in bash before 4.4)\n"
       << "exec \"$GRANULA\" run " << shellQuote(std::filesystem::absolute(st.baseCase).string())
-      << " -o \"$dir\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" \"${restart[@]}\" \"${sets[@]}\"\n";
+      << " -o \"$dir\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" ${restart[@]+\"${restart[@]}\"} "
+         "${sets[@]+\"${sets[@]}\"}\n";
     return s.str();
 }
 
@@ -133,7 +135,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         for (const auto& f : figures) csv << "," << f;
         csv << "\n";
         for (std::size_t i = 0; i < st.runs.size(); ++i) {
-            csv << st.runs[i].name << "," << (results[i].empty() ? "missing" : "done");
+            // A drying run that reached its end time before it was dry is not a granule yet.
+            const auto dryIt = results[i].find("dry");
+            const bool notDry = dryIt != results[i].end() && dryIt->second == "0";
+            csv << st.runs[i].name << ","
+                << (results[i].empty() ? "missing"
+                    : notDry           ? "not dry"
+                                       : "done");
             for (const auto& k : st.keys) {
                 std::string v;
                 for (const auto& [rk, rv] : st.runs[i].values)

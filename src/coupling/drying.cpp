@@ -20,6 +20,10 @@ DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> de
     for (const auto& x : dem_->particles().position)
         centre_ += x / double(dem_->particles().size());
     updateSurface();
+    // Contacts that exist before the liquid is known were classified dry by the engine's
+    // first evaluation: classify them again by the liquid fraction at their contact points.
+    std::fill(dem_->neighbors().flags.begin(), dem_->neighbors().flags.end(), 0);
+    for (auto& w : dem_->walls()) std::fill(w.flags.begin(), w.flags.end(), 0);
     dem_->couplingForces = [this](double, Particles& p) { couplingForces(p); };
     // The first half kick of the first step needs the coupling forces of the initial state.
     dem_->computeForces();
