@@ -8,7 +8,7 @@ namespace {
 struct ContactRecord {
     std::uint32_t i, j;
     Vec3 shear;
-    std::uint8_t flags;
+    std::uint64_t flags; // wide, so the record has no padding (checkpoints compare bytewise)
 };
 } // namespace
 
@@ -60,7 +60,8 @@ void restoreDem(const CheckpointReader& r, Dem& dem) {
     for (const auto& c : r.read<ContactRecord>("dem.contacts")) {
         bool found = false;
         for (auto k = nl.offset[c.i]; k < nl.offset[c.i + 1] && !found; ++k)
-            if (nl.neighbor[k] == c.j) nl.shear[k] = c.shear, nl.flags[k] = c.flags, found = true;
+            if (nl.neighbor[k] == c.j)
+                nl.shear[k] = c.shear, nl.flags[k] = std::uint8_t(c.flags), found = true;
         if (!found) throw std::runtime_error("checkpoint contact not in the neighbour list");
     }
     auto& walls = dem.walls();
