@@ -132,15 +132,16 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
     const auto t0 = std::chrono::steady_clock::now();
     InsertionResult ins;
     try {
-        ins = insertInSphere(centre, R, s.radius, s.count,
-                             std::uint64_t(c.integer("insertion.seed")),
-                             c.text("insertion.region") == "centres");
+        ins =
+            insertInSphere(centre, R, s.radius, s.count, std::uint64_t(c.integer("insertion.seed")),
+                           c.text("insertion.region") == "centres");
     } catch (const std::runtime_error& e) {
-        c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
-               std::string(e.what()) +
-                   (c.text("insertion.region") == "whole"
-                        ? "; or let spheres stick out of a small drop: insertion.region = \"centres\""
-                        : ""));
+        c.fail(
+            hasCount ? "insertion.count" : "insertion.solid_fraction",
+            std::string(e.what()) +
+                (c.text("insertion.region") == "whole"
+                     ? "; or let spheres stick out of a small drop: insertion.region = \"centres\""
+                     : ""));
     }
     s.insertionSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
