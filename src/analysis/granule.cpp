@@ -29,18 +29,25 @@ void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&
         cells.emplace(key(cell(x[i], 0), cell(x[i], 1), cell(x[i], 2)), i);
     for (std::uint32_t i = 0; i < x.size(); ++i) {
         const long ci = cell(x[i], 0), cj = cell(x[i], 1), ck = cell(x[i], 2);
+        // Two of the 27 neighbour cells can share a hash key: visit each key once, or their
+        // particles would be counted twice.
+        long keys[27];
+        int nk = 0;
         for (long a = -1; a <= 1; ++a)
             for (long b = -1; b <= 1; ++b)
-                for (long c = -1; c <= 1; ++c) {
-                    auto range = cells.equal_range(key(ci + a, cj + b, ck + c));
-                    for (auto it = range.first; it != range.second; ++it) {
-                        const std::uint32_t j = it->second;
-                        if (j <= i) continue;
-                        // Hash collisions can bring far cells: the distance test filters them.
-                        const double d = norm(x[i] - x[j]);
-                        if (d <= (r[i] + r[j]) * kTouch) f(i, j, d);
-                    }
-                }
+                for (long c = -1; c <= 1; ++c) keys[nk++] = key(ci + a, cj + b, ck + c);
+        std::sort(keys, keys + nk);
+        nk = int(std::unique(keys, keys + nk) - keys);
+        for (int q = 0; q < nk; ++q) {
+            auto range = cells.equal_range(keys[q]);
+            for (auto it = range.first; it != range.second; ++it) {
+                const std::uint32_t j = it->second;
+                if (j <= i) continue;
+                // Hash collisions can bring far cells: the distance test filters them.
+                const double d = norm(x[i] - x[j]);
+                if (d <= (r[i] + r[j]) * kTouch) f(i, j, d);
+            }
+        }
     }
 }
 
@@ -126,7 +133,8 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
         ++contacts;
         const double lens = lensVolume(r[i], r[j], d);
         m.solidVolume -= lens;
-        lenses.push_back({0.5 * (x[i] + x[j]), lens});
+        const Vec3 n = (x[j] - x[i]) / d;
+        lenses.push_back({x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * n, lens});
     });
     m.meanCoordination = 2.0 * double(contacts) / double(x.size());
 
@@ -162,6 +170,15 @@ std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vect
         const double s = norm(x[i] - centre);
         for (int k = 1; k <= n; ++k) inBall[k] += sphereInBallVolume(r[i], s, k * width);
     }
+    // Overlaps are counted once: each lens is taken out of the balls that hold its contact
+    // point (with overlaps of a quarter radius they are several per cent of the solid).
+    forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) {
+        const Vec3 u = (x[j] - x[i]) / d;
+        const Vec3 contact = x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * u;
+        const double s = norm(contact - centre), lens = lensVolume(r[i], r[j], d);
+        for (int k = 1; k <= n; ++k)
+            if (s < k * width) inBall[k] -= lens;
+    });
     for (int k = 0; k < n; ++k) {
         bins[k].inner = k * width;
         bins[k].outer = (k + 1) * width;

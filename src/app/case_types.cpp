@@ -9,8 +9,12 @@ const std::vector<CaseType>& caseTypes() {
     static const std::vector<CaseType> types = {
         {"dem", "particles only: the DEM engine with walls and body forces", declareDemCase,
          runDemCase, infoDemCase},
+        {"capillary", "one particle at a fixed liquid surface: capillary force, drag",
+         declareCapillaryCase, runCapillaryCase, infoCapillaryCase},
         {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
          declareFluidCase, runFluidCase, infoFluidCase},
+        {"drying", "a drop of suspension drying into a granule (fluid + DEM + capillary coupling)",
+         declareDryingCase, runDryingCase, infoDryingCase},
     };
     return types;
 }
@@ -36,15 +40,7 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
     declareCommonKeys(typeOnly);
     std::string type;
     {
-        toml::table t;
-        try {
-            t = toml::parse_file(file.string());
-        } catch (const toml::parse_error& e) {
-            throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
-                                            e.source().begin.line, e.description()));
-        } catch (const std::exception&) {
-            throw CaseError("", fmt::format("cannot read case file '{}'", file.string()));
-        }
+        const toml::table t = readTomlFile(file, "case file");
         if (auto v = t["simulation"]["type"].value<std::string>()) type = *v;
         for (const auto& o : overrides)
             if (o.rfind("simulation.type=", 0) == 0) type = o.substr(16);

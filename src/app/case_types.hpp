@@ -35,8 +35,15 @@ void declareCommonKeys(Schema& s);
 void declareDemCase(Schema& s);
 int runDemCase(const Case& c, const RunOptions& o);
 void infoDemCase(const Case& c);
+void declareCapillaryCase(Schema& s);
+int runCapillaryCase(const Case& c, const RunOptions& o);
+void infoCapillaryCase(const Case& c);
 void declareFluidCase(Schema& s);
 int runFluidCase(const Case& c, const RunOptions& o);
 void infoFluidCase(const Case& c);
+
+void declareDryingCase(Schema& s);
+int runDryingCase(const Case& c, const RunOptions& o);
+void infoDryingCase(const Case& c);
 
 } // namespace granula

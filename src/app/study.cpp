@@ -21,6 +21,12 @@ std::vector<std::string> StudyRun::overrides() const {
 namespace {
 
 std::string tomlText(const toml::node& n) {
+    // Numbers as a person writes them (0.00707, not 0.0070699999999999999): they name the runs.
+    if (auto f = n.as_floating_point()) {
+        std::string t = fmt::format("{:.12g}", f->get());
+        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+        return t;
+    }
     std::ostringstream s;
     n.visit([&](const auto& v) { s << v; });
     return s.str();
@@ -46,20 +52,12 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
 Study readStudy(const std::filesystem::path& file) {
     Study st;
     st.file = file;
-    toml::table t;
-    try {
-        t = toml::parse_file(file.string());
-    } catch (const toml::parse_error& e) {
-        throw CaseError("", fmt::format("{}:{}: TOML syntax error: {}", file.string(),
-                                        e.source().begin.line, e.description()));
-    } catch (const std::exception&) {
-        throw CaseError("", fmt::format("cannot read study file '{}'", file.string()));
-    }
+    const toml::table t = readTomlFile(file, "study file");
     for (const auto& [k, v] : t) {
         const std::string key(k.str());
-        if (key != "study" && key != "axes" && key != "rows" && key != "plot")
+        if (key != "study" && key != "axes" && key != "rows" && key != "plot" && key != "fixed")
             throw CaseError(key, fmt::format("{}: unknown table '{}'; a study has [study], [axes] "
-                                             "or [[rows]], and [plot]",
+                                             "or [[rows]], [fixed] and [plot]",
                                              where(v, file), key));
     }
     const auto* study = t["study"].as_table();
@@ -136,6 +134,20 @@ Study readStudy(const std::filesystem::path& file) {
             st.runs.push_back(run);
         }
     }
+    // [fixed]: case keys set the same way in every run (not part of the run names).
+    if (const auto* fixed = t["fixed"].as_table()) {
+        std::vector<std::pair<std::string, std::string>> common;
+        for (const auto& [k, v] : *fixed) {
+            if (v.is_table())
+                throw CaseError(std::string(k.str()),
+                                fmt::format("{}: [fixed] takes dotted keys in quotes, e.g. "
+                                            "\"drag.enabled\" = true",
+                                            where(v, file)));
+            common.emplace_back(std::string(k.str()), tomlText(v));
+        }
+        for (auto& run : st.runs) run.values.insert(run.values.end(), common.begin(), common.end());
+        for (const auto& [k, v] : common) st.fixed.push_back(k);
+    }
     if (const auto* plot = t["plot"].as_table()) {
         st.hasPlot = true;
         for (const auto& [k, v] : *plot) {
@@ -169,6 +181,14 @@ Study readStudy(const std::filesystem::path& file) {
             throw CaseError("plot.x",
                             fmt::format("{}: [plot] needs x, one of the axes", file.string()));
     }
+    // Run names come from the last part of each key: two runs must not share a directory.
+    for (std::size_t i = 0; i < st.runs.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (st.runs[i].name == st.runs[j].name)
+                throw CaseError(st.keys.empty() ? "axes" : st.keys.front(),
+                                fmt::format("{}: two runs would share the name {} (keys with the "
+                                            "same last part, or a repeated row)",
+                                            file.string(), st.runs[i].name));
     // Check every run against the base case's schema before anything runs.
     for (const auto& run : st.runs) {
         Schema schema;

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fcntl.h>
 #include <fstream>
 #include <map>
@@ -109,8 +110,10 @@ std::string slurmScript(const Study& st, const std::filesystem::path& dir,
       << "dir=" << shellQuote(absDir.string()) << "/$run\n"
       << "[ -f \"$dir/granule.json\" ] && { echo \"$run finished already\"; exit 0; }\n"
       << "restart=(); [ -f \"$dir/checkpoint.bin\" ] && restart=(--restart)\n"
+      << "# (the ${a[@]+...} form keeps empty arrays legal under set -u in bash before 4.4)\n"
       << "exec \"$GRANULA\" run " << shellQuote(std::filesystem::absolute(st.baseCase).string())
-      << " -o \"$dir\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" \"${restart[@]}\" \"${sets[@]}\"\n";
+      << " -o \"$dir\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" ${restart[@]+\"${restart[@]}\"} "
+         "${sets[@]+\"${sets[@]}\"}\n";
     return s.str();
 }
 
@@ -132,7 +135,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         for (const auto& f : figures) csv << "," << f;
         csv << "\n";
         for (std::size_t i = 0; i < st.runs.size(); ++i) {
-            csv << st.runs[i].name << "," << (results[i].empty() ? "missing" : "done");
+            // A drying run that reached its end time before it was dry is not a granule yet.
+            const auto dryIt = results[i].find("dry");
+            const bool notDry = dryIt != results[i].end() && dryIt->second == "0";
+            csv << st.runs[i].name << ","
+                << (results[i].empty() ? "missing"
+                    : notDry           ? "not dry"
+                                       : "done");
             for (const auto& k : st.keys) {
                 std::string v;
                 for (const auto& [rk, rv] : st.runs[i].values)
@@ -160,6 +169,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "# " << st.title << "\n\n"
        << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished.\n\n", st.file.string(),
                       st.baseCase.string(), st.runs.size(), done);
+    if (!st.runs.empty() && !st.fixed.empty()) {
+        md << "Set in every run:";
+        for (const auto& [k, v] : st.runs[0].values)
+            if (std::find(st.fixed.begin(), st.fixed.end(), k) != st.fixed.end())
+                md << " `" << k << " = " << v << "`";
+        md << "\n\n";
+    }
     if (figs) {
         md << "![" << st.plot.y << " versus " << st.plot.x << "](packing_density.png)\n\n"
            << "![cross-sections](cross_sections.png)\n\n";
@@ -171,7 +187,9 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "\n";
     for (std::size_t i = 0; i < st.runs.size(); ++i) {
         md << "| [" << st.runs[i].name << "](" << st.runs[i].name << "/) |";
-        for (const auto& [k, v] : st.runs[i].values) md << " " << v << " |";
+        for (const auto& k : st.keys)
+            for (const auto& [rk, v] : st.runs[i].values)
+                if (rk == k) md << " " << v << " |";
         auto get = [&](const char* f) {
             auto it = results[i].find(f);
             return it == results[i].end() ? std::string("—") : it->second;

@@ -91,7 +91,7 @@ class FluidSolver {
     std::vector<Vec3> gradAlphaField() const;
     std::vector<Vec3> cellVelocity() const; // face velocities averaged to centres
     InterfacePlane plane(int i, int j, int k) const {
-        return reconstructPlane(grid_, alpha_, i, j, k);
+        return reconstructPlane(grid_, alpha_, i, j, k, periodic_);
     }
     const FaceVelocity& faceVelocity() const { return u_; }
     FaceVelocity& faceVelocityMutable() { return u_; }
@@ -102,6 +102,11 @@ class FluidSolver {
     const FluidProperties& properties() const { return props_; }
     const FluidOptions& options() const { return opt_; }
     double time() const { return time_; }
+    // Restart: the clock and pressure (the solver's first guess) of a saved state; set alpha
+    // and the face velocity through their mutable accessors, then call interfaceChanged().
+    void restoreState(double time, long steps, std::vector<double> pressure) {
+        time_ = time, steps_ = steps, p_ = std::move(pressure);
+    }
     long steps() const { return steps_; }
 
     // Diagnostics.

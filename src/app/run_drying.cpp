@@ -1,0 +1,273 @@
+// `simulation.type = "drying"`: the coupled drying of one drop of suspension (MODEL.md §4),
+// ending when the drop is dry; then its granule is measured (MODEL.md §5).
+#include "analysis/granule_report.hpp"
+#include "app/case_types.hpp"
+#include "app/interrupt.hpp"
+#include "coupling/coupling_case.hpp"
+#include "coupling/drying_case.hpp"
+#include "evaporation/vapour.hpp"
+#include "fluid/fluid_case.hpp"
+#include "io/checkpoint.hpp"
+#include "io/history.hpp"
+#include "io/particle_output.hpp"
+#include "io/plot.hpp"
+#include "io/progress.hpp"
+#include "io/vtk.hpp"
+#include "particles/dem_case.hpp"
+#include "particles/dem_checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace granula {
+
+void declareDryingCase(Schema& s) {
+    declareDryingKeys(s);
+}
+
+void infoDryingCase(const Case& c) {
+    infoFluidCase(c);
+    const Material m = readMaterial(c);
+    const double r = c.real("particles.radius");
+    const auto sphere = dropSphere(c);
+
+    const std::size_t n = caseParticleCount(c, sphere);
+    const double dt = demTimeStep(c, m, r);
+    const double tR = m.rayleighTime(r);
+    EvaporationParams e = readEvaporation(c);
+    const double speedup = c.real("evaporation.speedup");
+    const double tDry = sphere.radius * sphere.radius / (-e.d2Slope() * speedup);
+    fmt::print("  particles                {}  (solid fraction {:.4f} of the drop)\n", n,
+               double(n) * std::pow(r / sphere.radius, 3));
+    fmt::print("  Rayleigh time            {:.4e} s\n", tR);
+    fmt::print("  DEM time step            {:.4e} s  ({:.3f} Rayleigh times)\n", dt, dt / tR);
+    if (c.boolean("evaporation.enabled") && e.d2Slope() < 0)
+        fmt::print("  drying time, speed-up {:g}  {:.4g} s, ~{:.3g} DEM steps\n", speedup, tDry,
+                   tDry / dt);
+}
+
+int runDryingCase(const Case& c, const RunOptions& o) {
+    DryingSetup b = buildDrying(c);
+    DryingRun& run = *b.run;
+    FluidSolver& fluid = run.fluid();
+    Dem& dem = run.dem();
+    const Grid& g = fluid.grid();
+    const std::size_t n = dem.particles().size();
+    fmt::print("drop: {:.4g} m in a {} x {} x {} grid; {} particles (solid fraction {:.4f}); DEM "
+               "step {:.4e} s\n",
+               2 * b.fluid.dropRadius, g.nx, g.ny, g.nz, n, b.dem.achievedSolidFraction, b.dem.dt);
+    const double endTime = c.real("simulation.end_time");
+    const double endLiquid = c.real("drying.end_liquid_fraction");
+    const double outEvery = c.real("output.interval");
+    const double histEvery = c.real("output.history_interval");
+    const bool vtk = c.boolean("output.vtk");
+
+    std::filesystem::create_directories(o.outputDir / "vtk");
+    ParticleSnapshots snaps(o.outputDir);
+    PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
+    int fluidSnapshots = 0;
+    const std::vector<std::string> columns = {"time",
+                                              "liquid_left",
+                                              "liquid_volume",
+                                              "mean_distance",
+                                              "particle_kinetic_energy",
+                                              "contacts",
+                                              "mean_coordination",
+                                              "max_overlap_over_r",
+                                              "fluid_dt",
+                                              "substeps",
+                                              "max_fluid_speed",
+                                              "coupling_force_x",
+                                              "coupling_force_y",
+                                              "coupling_force_z"};
+    double nextOut = outEvery, nextHist = histEvery;
+    const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    if (o.restart) {
+        const CheckpointReader r(checkpointFile);
+        restoreDem(r, dem);
+        fluid.alphaMutable() = r.read<double>("fluid.alpha");
+        for (int d = 0; d < 3; ++d)
+            fluid.faceVelocityMutable().c[d].data = r.read<double>("fluid.u" + std::to_string(d));
+        fluid.volumeForce() = r.read<Vec3>("fluid.force");
+        fluid.restoreState(r.value<double>("fluid.time"), r.value<long>("fluid.steps"),
+                           r.read<double>("fluid.pressure"));
+        fluid.interfaceChanged();
+        run.setInitialLiquidVolume(r.value<double>("run.initial_volume"));
+        nextOut = r.value<double>("run.next_output");
+        nextHist = r.value<double>("run.next_history");
+        fluidSnapshots = int(fluidSeries.resume(fluid.time()));
+        snaps.resume(fluid.time());
+        fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
+    }
+    HistoryCsv history =
+        o.restart ? HistoryCsv::resume(o.outputDir / "history.csv", columns, fluid.time())
+                  : HistoryCsv(o.outputDir / "history.csv", columns);
+    auto checkpoint = [&] {
+        CheckpointWriter w(checkpointFile);
+        saveDem(w, dem);
+        w.write("fluid.alpha", fluid.alpha());
+        for (int d = 0; d < 3; ++d)
+            w.write("fluid.u" + std::to_string(d), fluid.faceVelocity().c[d].data);
+        w.write("fluid.force", fluid.volumeForce());
+        w.write("fluid.pressure", fluid.pressure());
+        w.value("fluid.time", fluid.time());
+        w.value("fluid.steps", fluid.steps());
+        w.value("run.initial_volume", run.initialLiquidVolume());
+        w.value("run.next_output", nextOut);
+        w.value("run.next_history", nextHist);
+        w.commit();
+    };
+    auto writeFluid = [&](const std::filesystem::path& file) {
+        const std::vector<Vec3> u = fluid.cellVelocity();
+        CellData d;
+        d.scalars = {
+            {"alpha", &fluid.alpha()}, {"p", &fluid.pressure()}, {"kappa", &fluid.curvature()}};
+        d.vectors = {{"u", &u}, {"f_c", &fluid.volumeForce()}};
+        writeGridVti(file, g, d);
+    };
+    DryingStepReport last;
+    auto record = [&](bool snapshot) {
+        const auto& d = dem.diagnostics();
+        const Vec3 fc = run.lastCouplingForce();
+        history.row({fluid.time(), run.liquidLeft(), fluid.liquidVolume(),
+                     run.meanDistanceToCentre(), dem.kineticEnergy(), double(d.contacts),
+                     n ? 2.0 * d.contacts / double(n) : 0.0, d.maxOverlapOverRadius, last.dt,
+                     double(last.substeps), fluid.maxSpeed(), fc.x, fc.y, fc.z});
+        if (snapshot && vtk) {
+            snaps.write(dem, d);
+            const std::string name = fmt::format("vtk/fluid_{:05d}.vti", fluidSnapshots++);
+            writeFluid(o.outputDir / name);
+            fluidSeries.add(fluid.time(), name);
+        }
+    };
+    // The last state that passed the checks, written if the run blows up.
+    std::vector<Vec3> goodX = dem.particles().position;
+    std::vector<double> goodAlpha = fluid.alpha();
+    double goodTime = fluid.time();
+    std::function<void(const std::string&)> blowUp;
+    auto check = [&]() {
+        std::string what;
+        const auto& p = dem.particles();
+        for (std::size_t i = 0; i < n && what.empty(); ++i)
+            if (!std::isfinite(norm2(p.position[i])) || !std::isfinite(norm2(p.velocity[i])))
+                what = fmt::format("particle {} has a non-finite position or velocity", p.id[i]);
+        if (what.empty() && dem.diagnostics().maxOverlapOverRadius > 1.0)
+            what = fmt::format("an overlap reached {:.3g} radii",
+                               dem.diagnostics().maxOverlapOverRadius);
+        const double umax = fluid.maxSpeed();
+        if (what.empty() && (!std::isfinite(umax) || umax * last.dt / g.dx > 1.0))
+            what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g})", umax, umax * last.dt / g.dx);
+        if (what.empty() && !std::isfinite(fluid.liquidVolume()))
+            what = "liquid volume is not finite";
+        if (what.empty()) {
+            goodX = p.position, goodAlpha = fluid.alpha(), goodTime = fluid.time();
+            return;
+        }
+        blowUp(what);
+    };
+    blowUp = [&](const std::string& what) {
+        dem.particles().position = goodX;
+        fluid.alphaMutable() = goodAlpha;
+        snaps.writeFile(o.outputDir / "last_good.vtu", dem, ContactDiagnostics{});
+        writeFluid(o.outputDir / "last_good.vti");
+        throw SimulationError(fmt::format(
+            "blow-up at fluid step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) in "
+            "{}/last_good.vtu and .vti; try a smaller solver.capillary_factor or dem.time_step",
+            fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string()));
+    };
+
+    if (!o.restart) {
+        dem.recordNextForces();
+        dem.computeForces();
+        record(true);
+    }
+    installStopHandler();
+    Progress progress(endTime);
+    const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
+    double lastCheckpoint = 0, lastWall = 0;
+    long lastFluid = fluid.steps(), lastDem = dem.steps();
+    auto dry = [&] { return run.liquidLeft() < endLiquid; };
+    double lastLoss = 0.0; // liquid fraction the last step evaporated
+    while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
+        const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
+        // Outputs land on their times; a step is never cut below a tenth of its stable size.
+        const double maxDt = std::max(toEvent, 0.1 * fluid.stableTimeStep());
+        const double tNext = fluid.time() + std::min(maxDt, fluid.stableTimeStep());
+        // The step that may end the run records too (its last row and snapshot): near the end
+        // time, or when the liquid left is within two steps' evaporation of dry.
+        const bool mayEnd =
+            tNext >= endTime * (1 - 1e-9) || run.liquidLeft() - 2.0 * lastLoss < endLiquid;
+        const bool hist = tNext >= nextHist * (1 - 1e-9) || mayEnd;
+        if (hist) dem.recordNextForces();
+        const double leftBefore = run.liquidLeft();
+        // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
+        // of a step are those of its first sub-step, close enough for a history.
+        try {
+            last = run.step(maxDt);
+        } catch (const SimulationError&) {
+            throw;
+        } catch (const std::runtime_error& e) { // e.g. non-finite positions in the neighbour list
+            blowUp(e.what());
+        }
+        lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
+        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry();
+        const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
+        check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
+        if (hist || out) {
+            record(out);
+            while (nextHist <= fluid.time() * (1 + 1e-12)) nextHist += histEvery;
+            while (nextOut <= fluid.time() * (1 + 1e-12)) nextOut += outEvery;
+        }
+        const double wall = progress.elapsed();
+        if (wall - lastWall > 1.0 || dry()) {
+            const double frac =
+                std::max(fluid.time() / endTime, (1.0 - run.liquidLeft()) / (1.0 - endLiquid));
+            progress.update(
+                fluid.time(), std::min(1.0, frac),
+                fmt::format("liquid {:5.1f} %  fluid steps/s {:.3g}  DEM steps/s {:.3g}",
+                            100.0 * run.liquidLeft(),
+                            (fluid.steps() - lastFluid) / (wall - lastWall),
+                            (dem.steps() - lastDem) / (wall - lastWall)),
+                dry());
+            lastWall = wall, lastFluid = fluid.steps(), lastDem = dem.steps();
+        }
+        if (wall - lastCheckpoint > checkpointEvery) checkpoint(), lastCheckpoint = wall;
+        if (stopRequested()) {
+            checkpoint();
+            progress.finish();
+            fmt::print("stopped at t = {:.6e} s; continue with: granula run {} --restart\n",
+                       fluid.time(), (o.outputDir / "case.toml").string());
+            return 130;
+        }
+    }
+    progress.finish();
+    checkpoint();
+    const double wall = progress.elapsed();
+    fmt::print(
+        "{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {} ({:.3g} DEM particle-steps/s)\n",
+        dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
+        formatDuration(wall), dem.steps() * double(n) / wall);
+    const auto& tm = run.timing();
+    // The coupling runs inside the DEM sub-steps: the DEM's own share is the difference.
+    fmt::print("where the time went: fluid {:.1f} s, DEM {:.1f} s, coupling forces and their "
+               "reaction {:.1f} s, surface update {:.1f} s, evaporation {:.1f} s, the rest "
+               "(output, checks) {:.1f} s\n",
+               tm.fluid, tm.dem - tm.coupling, tm.coupling, tm.transfer, tm.evaporation,
+               wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
+    const auto gm =
+        writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
+                           RunFacts{fluid.time(), wall, run.liquidLeft(), dry()});
+    plot("plot_drying_curve.py",
+         {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
+    fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "
+               "outer radius {:.4g} m\n",
+               gm.granule, gm.strays, gm.packingDensityHull, gm.packingDensityEquivalentSphere,
+               gm.outerRadius);
+    fmt::print("output: {}\n", o.outputDir.string());
+    return 0;
+}
+
+} // namespace granula
