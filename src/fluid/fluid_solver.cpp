@@ -30,6 +30,18 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
     }
     u_.resize(n[0], n[1], n[2]);
     work_.resize(n[0], n[1], n[2]);
+    for (FaceVelocity* v : {&cgR_, &cgZ_, &cgP_, &cgQ_, &cgDiag_}) v->resize(n[0], n[1], n[2]);
+    for (int c = 0; c < 3; ++c) {
+        const FaceComponent& f = u_.c[c];
+        const int lo = periodic_[c] ? 0 : 1;
+        for (int k = 0; k < f.n[2]; ++k)
+            for (int j = 0; j < f.n[1]; ++j)
+                for (int i = 0; i < f.n[0]; ++i) {
+                    const int I[3] = {i, j, k};
+                    if (I[c] >= lo && I[c] < f.n[c] - 1)
+                        activeFaces_[c].push_back(f.index(i, j, k));
+                }
+    }
     const std::size_t N = grid.cells();
     alpha_.assign(N, 0.0);
     rho_.assign(N, props.gasDensity);
@@ -99,7 +111,10 @@ StepReport FluidSolver::step(double dt) {
     }
     r.curvature = curvatureStats_;
     momentumPredictor(dt);
-    implicitViscosity(dt, r);
+    if (opt_.coupledViscosity && viscousSolver_[0])
+        coupledImplicitViscosity(dt, r);
+    else
+        implicitViscosity(dt, r);
     project(dt, r);
     time_ += dt;
     ++steps_;
@@ -148,7 +163,7 @@ void FluidSolver::momentumPredictor(double dt) {
                     const double dn = uc(i - ed[0], j - ed[1], k - ed[2]);
                     acc -= a > 0 ? a * (u0 - dn) * rdx : a * (up - u0) * rdx;
                 }
-                if (viscous && d != c) {
+                if (viscous && !opt_.coupledViscosity && d != c) {
                     // Cross terms ∂_d(η ∂_c u_d), the part of ∇·(η∇uᵀ) kept explicit.
                     const FaceComponent& ud = u_.c[d];
                     const double etaP =
@@ -258,6 +273,138 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
                         x_[a0 + std::size_t(m[0]) * (a1 + std::size_t(m[1]) * a2)];
                 }
     }
+    u_.fillGhosts(opt_.boundaries);
+}
+
+double FluidSolver::viscousForce(const FaceVelocity& v, int c, int i, int j, int k) const {
+    const double rdx2 = 1.0 / (grid_.dx * grid_.dx);
+    const int* ec = unitOffset[c];
+    const FaceComponent& vc = v.c[c];
+    const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+    const double u0 = vc(i, j, k);
+    double s = 0;
+    for (int d = 0; d < 3; ++d) {
+        const int* ed = unitOffset[d];
+        if (d == c) {
+            // Normal stress 2η ∂_c u_c at the two cell centres.
+            s += 2 * eta_[cR] * (vc(i + ec[0], j + ec[1], k + ec[2]) - u0) -
+                 2 * eta_[cL] * (u0 - vc(i - ec[0], j - ec[1], k - ec[2]));
+            continue;
+        }
+        // Shear stress η_e (∂_d u_c + ∂_c u_d) at the two edges, η_e the mean of 4 cells.
+        const FaceComponent& vd = v.c[d];
+        const double etaP =
+            0.25 * (eta_[cR] + eta_[cL] + eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
+                    eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2])]);
+        const double etaM =
+            0.25 * (eta_[cR] + eta_[cL] + eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
+                    eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1], k - ec[2] - ed[2])]);
+        const double tP = vc(i + ed[0], j + ed[1], k + ed[2]) - u0 +
+                          vd(i + ed[0], j + ed[1], k + ed[2]) -
+                          vd(i + ed[0] - ec[0], j + ed[1] - ec[1], k + ed[2] - ec[2]);
+        const double tM = u0 - vc(i - ed[0], j - ed[1], k - ed[2]) + vd(i, j, k) -
+                          vd(i - ec[0], j - ec[1], k - ec[2]);
+        s += etaP * tP - etaM * tM;
+    }
+    return s * rdx2;
+}
+
+void FluidSolver::applyViscous(double dt, FaceVelocity& v, FaceVelocity& out) {
+    v.fillGhosts(opt_.boundaries);
+    for (int c = 0; c < 3; ++c) {
+        FaceComponent& o = out.c[c];
+        const FaceComponent& vc = v.c[c];
+        forFaces(vc, c, periodic_[c], [&](int i, int j, int k) {
+            o(i, j, k) = faceDensity(c, i, j, k) / dt * vc(i, j, k) - viscousForce(v, c, i, j, k);
+        });
+    }
+}
+
+double FluidSolver::dotActive(const FaceVelocity& a, const FaceVelocity& b) const {
+    double s = 0;
+    for (int c = 0; c < 3; ++c) {
+        const std::vector<double>&x = a.c[c].data, &y = b.c[c].data;
+        for (std::size_t f : activeFaces_[c]) s += x[f] * y[f];
+    }
+    return s;
+}
+
+void FluidSolver::coupledImplicitViscosity(double dt, StepReport& r) {
+    // ρ_f u/Δt − ∇·(η(∇u + ∇uᵀ)) = ρ_f u*/Δt: the operator is symmetric and positive definite
+    // (the viscous part is the gradient of the discrete dissipation Σ η_e τ² + Σ 2η (∂_c u_c)²),
+    // so Jacobi-preconditioned CG over all active faces, started from u*.
+    const double rdx2 = 1.0 / (grid_.dx * grid_.dx);
+    work_.fillGhosts(opt_.boundaries);
+    FaceVelocity& x = work_;
+    for (int c = 0; c < 3; ++c) {
+        const int* ec = unitOffset[c];
+        FaceComponent& dg = cgDiag_.c[c];
+        forFaces(dg, c, periodic_[c], [&](int i, int j, int k) {
+            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+            double v = faceDensity(c, i, j, k) / dt + 2 * (eta_[cR] + eta_[cL]) * rdx2;
+            for (int d = 0; d < 3; ++d) {
+                if (d == c) continue;
+                const int* ed = unitOffset[d];
+                v += 0.25 * rdx2 *
+                     (2 * eta_[cR] + 2 * eta_[cL] + eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
+                      eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2])] +
+                      eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
+                      eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1], k - ec[2] - ed[2])]);
+            }
+            dg(i, j, k) = v;
+        });
+    }
+    applyViscous(dt, x, cgQ_);
+    double bb = 0, rz = 0, rr = 0;
+    // r = b − A u*, b_f = ρ_f u*_f/Δt.
+    for (int c = 0; c < 3; ++c) {
+        FaceComponent& R = cgR_.c[c];
+        const FaceComponent& w = x.c[c];
+        forFaces(R, c, periodic_[c], [&](int i, int j, int k) {
+            R(i, j, k) = faceDensity(c, i, j, k) / dt * w(i, j, k);
+        });
+        for (std::size_t f : activeFaces_[c]) {
+            const double b = R.data[f];
+            bb += b * b;
+            R.data[f] = b - cgQ_.c[c].data[f];
+            cgZ_.c[c].data[f] = R.data[f] / cgDiag_.c[c].data[f];
+            cgP_.c[c].data[f] = cgZ_.c[c].data[f];
+            rz += R.data[f] * cgZ_.c[c].data[f];
+            rr += R.data[f] * R.data[f];
+        }
+    }
+    const double target = opt_.viscousTolerance * opt_.viscousTolerance * bb;
+    int it = 0;
+    while (rr > target && it < 1000) {
+        applyViscous(dt, cgP_, cgQ_);
+        const double pq = dotActive(cgP_, cgQ_);
+        if (pq <= 0) break;
+        const double a = rz / pq;
+        double rzNew = 0;
+        rr = 0;
+        for (int c = 0; c < 3; ++c) {
+            std::vector<double>&X = x.c[c].data, &R = cgR_.c[c].data, &Z = cgZ_.c[c].data;
+            const std::vector<double>&P = cgP_.c[c].data, &Q = cgQ_.c[c].data,
+                  &D = cgDiag_.c[c].data;
+            for (std::size_t f : activeFaces_[c]) {
+                X[f] += a * P[f];
+                R[f] -= a * Q[f];
+                Z[f] = R[f] / D[f];
+                rzNew += R[f] * Z[f];
+                rr += R[f] * R[f];
+            }
+        }
+        const double beta = rzNew / rz;
+        rz = rzNew;
+        for (int c = 0; c < 3; ++c) {
+            std::vector<double>& P = cgP_.c[c].data;
+            const std::vector<double>& Z = cgZ_.c[c].data;
+            for (std::size_t f : activeFaces_[c]) P[f] = Z[f] + beta * P[f];
+        }
+        ++it;
+    }
+    r.viscousIterations += it;
+    for (int c = 0; c < 3; ++c) u_.c[c].data = x.c[c].data;
     u_.fillGhosts(opt_.boundaries);
 }
 

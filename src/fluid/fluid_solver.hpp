@@ -7,9 +7,12 @@
 // One step (first order in time, Chorin projection):
 //   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
 //   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection;
-//   3. implicit viscosity (2η ∂_c u_c along its own axis, η ∂_d u_c across), one SPD Helmholtz
-//      solve per component (diagonally preconditioned CG): unconditionally stable (amplification
-//      (1+λ)/(1+2λ) for the explicit remainder), so viscosity does not limit Δt;
+//   3. implicit viscosity (2η ∂_c u_c along its own axis at cell centres, η_e ∂_d u_c across at
+//      edges, η_e the mean of the 4 cells, which the explicit cross terms η_e ∂_c u_d share), one
+//      SPD Helmholtz solve per component (diagonally preconditioned CG): unconditionally stable
+//      (amplification (1+λ)/(1+2λ) for the explicit remainder), so viscosity does not limit Δt.
+//      Option coupledViscosity: all of ∇·(η(∇u + ∇uᵀ)) implicit, the three components in one
+//      SPD system (same stencil, Jacobi-preconditioned CG);
 //   4. projection: ∇·(Δt/ρ_f ∇p) = ∇·u** + ∇·(Δt/ρ_f σκ_f ∇_f α), then
 //      u = u** + Δt/ρ_f (σκ_f ∇_f α − ∇_f p): surface tension enters every face exactly like
 //      the pressure gradient (balanced force), so a drop with constant κ stays at rest with
@@ -46,6 +49,10 @@ struct FluidOptions {
     double pressureTolerance = 1e-10;
     double viscousTolerance = 1e-6;
     bool advectMomentum = true;
+    // Viscosity fully implicit (all of ∇·(η(∇u + ∇uᵀ)), the three components coupled, one CG
+    // solve); false (the validated default): the cross terms ∂_d(η ∂_c u_d) explicit and one
+    // solve per component.
+    bool coupledViscosity = false;
     bool advectInterface = true;
 };
 
@@ -120,6 +127,12 @@ class FluidSolver {
     void updateMaterial();
     void momentumPredictor(double dt);
     void implicitViscosity(double dt, StepReport& r);
+    void coupledImplicitViscosity(double dt, StepReport& r);
+    // [∇·(η(∇v + ∇vᵀ))]_c at face (c, i, j, k) of a ghost-filled v, N/m³ per m/s.
+    double viscousForce(const FaceVelocity& v, int c, int i, int j, int k) const;
+    // (A v)_f = ρ_f v_f/Δt − [∇·(η(∇v + ∇vᵀ))]_f on the active faces (fills v's ghosts).
+    void applyViscous(double dt, FaceVelocity& v, FaceVelocity& out);
+    double dotActive(const FaceVelocity& a, const FaceVelocity& b) const;
     void project(double dt, StepReport& r);
     double faceDensity(int c, int i, int j, int k) const;
     // Cell index that wraps periodic axes and clamps at walls (one cell out at most).
@@ -137,6 +150,8 @@ class FluidSolver {
     FluidOptions opt_;
     std::array<bool, 3> periodic_{};
     FaceVelocity u_, work_;
+    FaceVelocity cgR_, cgZ_, cgP_, cgQ_, cgDiag_;         // coupled viscous CG vectors
+    std::array<std::vector<std::size_t>, 3> activeFaces_; // data indices of the active faces
     std::vector<double> alpha_, rho_, eta_, p_, kappa_;
     std::vector<std::uint8_t> hasKappa_;
     CurvatureStats curvatureStats_;
