@@ -8,46 +8,22 @@
 #include <omp.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 using namespace granula;
 
 namespace {
 
-// R = 3 cells, ~19 particles, evaporation sped up 8x: dry in ~2 ms of simulated time.
-const char* kTinyDrop = R"(
-[simulation]
-type = "drying"
-end_time = 0.02
-[output]
-interval = 1e-3
-history_interval = 1e-4
-[domain]
-max = [160e-6, 160e-6, 160e-6]
-[grid]
-nx = 12
-[fluid]
-liquid_viscosity = 0.1
-surface_tension = 7.07e-3
-[drop]
-diameter = 80e-6
-[evaporation]
-enabled = true
-speedup = 8.0
-[particles]
-radius = 10e-6
-density = 2000.0
-youngs_modulus = 1.7e6
-poisson_ratio = 0.35
-damping = 0.2
-friction_coefficient = 2.0
-cohesion_dry = 150e3
-cohesion_wet = 75e3
-[insertion]
-solid_fraction = 0.3
-region = "centres"
-[capillary]
-contact_angle = 60.0
-)";
+// tests/cases/tiny_drop.toml: R = 3 cells, ~19 particles, evaporation sped up 8x, dry in
+// ~2 ms of simulated time (the CLI test runs the same file).
+std::string tinyDrop() {
+    std::ifstream in(std::string(GRANULA_SOURCE_DIR) + "/tests/cases/tiny_drop.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
 
 struct Outcome {
     double liquidLeft, packing, time;
@@ -61,7 +37,7 @@ Outcome dryTinyDrop(int threads) {
     Schema s;
     declareCommonKeys(s);
     declareDryingKeys(s);
-    const Case c = parseCase(kTinyDrop, "tiny.toml", s);
+    const Case c = parseCase(tinyDrop(), "tiny_drop.toml", s);
     DryingSetup setup = buildDrying(c);
     DryingRun& run = *setup.run;
     Outcome o{};
