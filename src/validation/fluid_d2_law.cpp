@@ -12,7 +12,7 @@
 #include "fluid/fluid_solver.hpp"
 #include "fluid/plic.hpp"
 #include "fluid/shapes.hpp"
-#include "validation/fluid_plot.hpp"
+#include "io/plot.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -133,9 +133,10 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
             makeCheck("30^3 with flow: sphericity, RMS radius deviation (cells)", shape, 0.1));
     }
     csv.close();
-    plotSeries(o.outputDir / "d2_law.csv", o.outputDir / "d2_law.png",
-               "--x time --y R2_over_R02 --group cells --ref theory --ylabel 'R^2 / R0^2' "
-               "--title 'd2-law: evaporating drop'");
+    plot("plot_series.py",
+         {(o.outputDir / "d2_law.csv").string(), (o.outputDir / "d2_law.png").string(), "--x",
+          "time", "--y", "R2_over_R02", "--group", "cells", "--ref", "theory", "--ylabel",
+          "R^2 / R0^2", "--title", "d2-law: evaporating drop"});
     return checks;
 }
 

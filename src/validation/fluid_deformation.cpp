@@ -9,7 +9,7 @@
 // Shape error: E₁ = Σ |α(T) − α(0)| ΔV, which must fall with resolution.
 #include "fluid/shapes.hpp"
 #include "fluid/vof_advection.hpp"
-#include "validation/fluid_plot.hpp"
+#include "io/plot.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -133,8 +133,10 @@ std::vector<Check> validateDeformation(const ValidationOptions& o) {
                                std::max(0.0, 1.0 - finest), 0.0,
                                fmt::format("order {:.2f}", finest)));
     csv.close();
-    plotSeries(o.outputDir / "deformation.csv", o.outputDir / "deformation.png",
-               "--x dx --y shape_error_L1 --logy --title 'Deformation: shape error vs dx'");
+    plot("plot_series.py",
+         {(o.outputDir / "deformation.csv").string(), (o.outputDir / "deformation.png").string(),
+          "--x", "dx", "--y", "shape_error_L1", "--logy", "--title",
+          "Deformation: shape error vs dx"});
     return checks;
 }
 

@@ -7,7 +7,7 @@
 // which is linear in ε: its extrema give the half periods and the decay.
 #include "fluid/fluid_solver.hpp"
 #include "fluid/shapes.hpp"
-#include "validation/fluid_plot.hpp"
+#include "io/plot.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -128,9 +128,10 @@ std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
         checks.push_back(makeCheck("damping rate vs 5 nu_l / R^2 (rel.)", gammaMeasured / gamma - 1,
                                    0.15,
                                    fmt::format("{:.4g} vs {:.4g} 1/s", gammaMeasured, gamma)));
-    plotSeries(o.outputDir / "oscillating_drop.csv", o.outputDir / "oscillating_drop.png",
-               "--x time --y moment --ref theory --ylabel 'second moment M (m^5)' --title "
-               "'Oscillating drop (mode 2)'");
+    plot("plot_series.py",
+         {(o.outputDir / "oscillating_drop.csv").string(),
+          (o.outputDir / "oscillating_drop.png").string(), "--x", "time", "--y", "moment", "--ref",
+          "theory", "--ylabel", "second moment M (m^5)", "--title", "Oscillating drop (mode 2)"});
     return checks;
 }
 

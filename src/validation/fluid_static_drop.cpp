@@ -2,7 +2,7 @@
 // Balanced-force surface tension with height-function curvature must leave the Laplace jump
 // 2σ/R and only parasitic currents, Ca = η_l |u|max / σ, that decay; the VoF conserves the
 // volume to round-off.
-#include "validation/fluid_plot.hpp"
+#include "io/plot.hpp"
 #include "validation/fluid_scenarios.hpp"
 #include "validation/validation.hpp"
 
@@ -102,12 +102,15 @@ std::vector<Check> validateStaticDrop(const ValidationOptions& o) {
         }
     }
     csv.close();
-    plotSeries(o.outputDir / "static_drop.csv", o.outputDir / "static_drop_ca.png",
-               "--x time --y ca --group case --logy --ylabel 'Ca = eta_l |u|max / sigma' "
-               "--title 'Static drop: parasitic currents'");
-    plotSeries(o.outputDir / "static_drop.csv", o.outputDir / "static_drop_laplace.png",
-               "--x time --y laplace_rel_error --group case --ylabel '(dp - 2 sigma/R) / (2 "
-               "sigma/R)' --title 'Static drop: Laplace jump error'");
+    plot("plot_series.py",
+         {(o.outputDir / "static_drop.csv").string(), (o.outputDir / "static_drop_ca.png").string(),
+          "--x", "time", "--y", "ca", "--group", "case", "--logy", "--ylabel",
+          "Ca = eta_l |u|max / sigma", "--title", "Static drop: parasitic currents"});
+    plot("plot_series.py",
+         {(o.outputDir / "static_drop.csv").string(),
+          (o.outputDir / "static_drop_laplace.png").string(), "--x", "time", "--y",
+          "laplace_rel_error", "--group", "case", "--ylabel", "(dp - 2 sigma/R) / (2 sigma/R)",
+          "--title", "Static drop: Laplace jump error"});
     return checks;
 }
 
