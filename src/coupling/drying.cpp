@@ -17,8 +17,6 @@ DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> de
       reactionToLiquid_(reactionToLiquid), initialVolume_(fluid_->liquidVolume()) {
     const Grid& g = fluid_->grid();
     reaction_.assign(g.cells(), Vec3{});
-    for (const auto& x : dem_->particles().position)
-        centre_ += x / double(dem_->particles().size());
     updateSurface();
     // Contacts that exist before the liquid is known were classified dry by the engine's
     // first evaluation: classify them again by the liquid fraction at their contact points.
@@ -122,9 +120,12 @@ Vec3 DryingRun::lastReactionForce() const {
 }
 
 double DryingRun::meanDistanceToCentre() const {
+    // About the particles' own centre of mass: the drop may move as a whole.
     const auto& x = dem_->particles().position;
+    Vec3 centre;
+    for (const auto& p : x) centre += p / double(x.size());
     double d = 0;
-    for (const auto& p : x) d += norm(p - centre_);
+    for (const auto& p : x) d += norm(p - centre);
     return x.empty() ? 0.0 : d / double(x.size());
 }
 

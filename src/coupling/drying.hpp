@@ -75,7 +75,6 @@ class DryingRun {
     double demDt_;
     bool reactionToLiquid_;
     double initialVolume_;
-    Vec3 centre_;
     std::vector<Vec3> cellVelocity_;
     std::vector<Vec3> reaction_; // spread reaction, summed over the sub-steps of a step
     Vec3 couplingSum_, couplingForce_;

@@ -12,10 +12,11 @@ void declareDryingKeys(Schema& s) {
         .range(0.0, 1.0, true, true)
         .defaultsTo(1e-3);
     s.text("coupling.reaction_weights",
-           "how the particles' reaction is spread on the grid: trilinear (MODEL.md eq. 13, the "
-           "interpolation weights) or liquid (the same weights times alpha: onto the liquid only)")
-        .oneOf({"trilinear", "liquid"})
-        .defaultsTo(std::string("trilinear"));
+           "how the particles' reaction is spread on the grid: liquid (the interpolation "
+           "weights times alpha: onto the liquid the particle pulls on) or trilinear (MODEL.md "
+           "eq. 13 literally, half of it onto the gas; see docs/VALIDATION.md)")
+        .oneOf({"liquid", "trilinear"})
+        .defaultsTo(std::string("liquid"));
     s.real("evaporation.speedup", "", "factor on the evaporation rate (saves time; see docs)")
         .range(1.0, 100.0)
         .defaultsTo(1.0);

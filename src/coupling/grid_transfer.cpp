@@ -2,10 +2,18 @@
 
 namespace granula {
 
+namespace {
+bool isZero(const Vec3& f) {
+    return f.x == 0.0 && f.y == 0.0 && f.z == 0.0;
+}
+} // namespace
+
 void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity) {
     if (forceDensity.size() != g.cells()) forceDensity.assign(g.cells(), Vec3{});
     const double invV = 1.0 / g.cellVolume();
     for (std::size_t i = 0; i < p.size(); ++i) {
+        // Most particles of a drop sit inside the liquid, where no coupling force acts.
+        if (isZero(p.external[i])) continue;
         const TrilinearStencil s = trilinearStencil(g, p.position[i]);
         const Vec3 f = -invV * p.external[i];
         for (int m = 0; m < 8; ++m) forceDensity[s.cell[m]] += s.weight[m] * f;
@@ -17,6 +25,7 @@ void spreadReactionToLiquid(const Grid& g, const Particles& p, const std::vector
     if (forceDensity.size() != g.cells()) forceDensity.assign(g.cells(), Vec3{});
     const double invV = 1.0 / g.cellVolume();
     for (std::size_t i = 0; i < p.size(); ++i) {
+        if (isZero(p.external[i])) continue;
         TrilinearStencil s = trilinearStencil(g, p.position[i]);
         double sum = 0.0;
         for (int m = 0; m < 8; ++m) sum += s.weight[m] * alpha[s.cell[m]];

@@ -57,6 +57,9 @@ void declareFluidKeys(Schema& s) {
     s.real("solver.max_time_step", "s", "upper bound on the step (unset: none)")
         .positive()
         .optional();
+    s.boolean("solver.conserve_surface_momentum",
+              "remove the net force of the discrete surface tension (a closed surface has none)")
+        .defaultsTo(true);
     s.real("solver.pressure_tolerance", "", "relative residual of the pressure solve")
         .range(1e-16, 1e-3)
         .defaultsTo(1e-10);
@@ -126,6 +129,7 @@ FluidOptions readFluidOptions(const Case& c) {
     o.cfl = c.real("solver.cfl");
     o.capillaryFactor = c.real("solver.capillary_factor");
     o.pressureTolerance = c.real("solver.pressure_tolerance");
+    o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
     o.advectMomentum = c.boolean("solver.advect_momentum");
     return o;
 }

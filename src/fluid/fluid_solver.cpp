@@ -122,11 +122,12 @@ StepReport FluidSolver::step(double dt) {
 }
 
 // Loops over the active faces of component c (those not on a wall).
-template <class F> static void forFaces(const FaceComponent& f, int c, bool periodic, F&& fn) {
+template <bool Parallel = true, class F>
+static void forFaces(const FaceComponent& f, int c, bool periodic, F&& fn) {
     const int lo = periodic ? 0 : 1, hi = f.n[c] - 1; // face n-1 (last) is a wall or a copy
     int b0[3] = {0, 0, 0}, e0[3] = {f.n[0], f.n[1], f.n[2]};
     b0[c] = lo, e0[c] = hi;
-    const bool big = std::size_t(f.n[0]) * f.n[1] * f.n[2] > kParallelCells;
+    const bool big = Parallel && std::size_t(f.n[0]) * f.n[1] * f.n[2] > kParallelCells;
 #pragma omp parallel for collapse(2) schedule(static) if (big)
     for (int k = b0[2]; k < e0[2]; ++k)
         for (int j = b0[1]; j < e0[1]; ++j)
@@ -412,17 +413,41 @@ void FluidSolver::project(double dt, StepReport& r) {
     const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
     const double dx = grid_.dx, sigma = props_.surfaceTension;
     // Surface tension on faces, σ κ_f (α_R − α_L)/Δx, scaled like the pressure gradient.
-    for (int c = 0; c < 3; ++c) {
+    auto surfaceForce = [&](int c, int i, int j, int k, double& weight) {
         const int* ec = unitOffset[c];
+        const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+        const double da = alpha_[cR] - alpha_[cL];
+        weight = 0.0;
+        if (da == 0.0 || sigma == 0.0) return 0.0;
+        const int w = hasKappa_[cR] + hasKappa_[cL];
+        if (w == 0) return 0.0;
+        weight = std::abs(da);
+        const double kf = (hasKappa_[cR] * kappa_[cR] + hasKappa_[cL] * kappa_[cL]) / w;
+        return sigma * kf * da / dx;
+    };
+    // A closed interface exerts no net force, but the discrete curvature's errors do: a drop
+    // deformed by the particles' reaction forces would propel itself through the gas (cm/s in
+    // the quick drying case). Their sum is removed, spread over the interface faces in
+    // proportion to |Δα|, so that surface tension conserves momentum. On a symmetric drop
+    // the sum is round-off and nothing changes. (Serial sums: the same on any thread count.)
+    double netPerWeight[3] = {0, 0, 0};
+    if (opt_.conserveSurfaceMomentum && sigma != 0.0)
+        for (int c = 0; c < 3; ++c) {
+            double sumF = 0, sumW = 0;
+            forFaces<false>(u_.c[c], c, periodic_[c], [&](int i, int j, int k) {
+                double w;
+                sumF += surfaceForce(c, i, j, k, w);
+                sumW += w;
+            });
+            netPerWeight[c] = sumW > 0 ? sumF / sumW : 0.0;
+        }
+    for (int c = 0; c < 3; ++c) {
         FaceComponent& uc = u_.c[c];
         forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
-            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
-            const double da = alpha_[cR] - alpha_[cL];
-            if (da == 0.0 || sigma == 0.0) return;
-            const int w = hasKappa_[cR] + hasKappa_[cL];
-            if (w == 0) return;
-            const double kf = (hasKappa_[cR] * kappa_[cR] + hasKappa_[cL] * kappa_[cL]) / w;
-            uc(i, j, k) += dt / faceDensity(c, i, j, k) * sigma * kf * da / dx;
+            double w;
+            const double f = surfaceForce(c, i, j, k, w);
+            if (w == 0.0) return;
+            uc(i, j, k) += dt / faceDensity(c, i, j, k) * (f - netPerWeight[c] * w);
         });
     }
     u_.fillGhosts(opt_.boundaries);

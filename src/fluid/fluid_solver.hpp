@@ -48,6 +48,8 @@ struct FluidOptions {
     double capillaryFactor = 1.0; // fraction of √(ρ̄Δx³/(2πσ)) used
     double pressureTolerance = 1e-10;
     double viscousTolerance = 1e-6;
+    // Remove the net force of the discrete surface tension (see project()).
+    bool conserveSurfaceMomentum = true;
     bool advectMomentum = true;
     // Viscosity fully implicit (all of ∇·(η(∇u + ∇uᵀ)), the three components coupled, one CG
     // solve); false (the validated default): the cross terms ∂_d(η ∂_c u_d) explicit and one
