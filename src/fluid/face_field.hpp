@@ -10,7 +10,7 @@ namespace granula {
 
 // Below this many cells a loop runs on one thread: on small grids the fork/join costs more
 // than the work, more so on a loaded machine.
-inline constexpr std::size_t kParallelCells = 100000;
+inline constexpr std::size_t kParallelCells = 8192;
 
 // Boundary of one side of the box: sides are ordered -x, +x, -y, +y, -z, +z.
 enum class BoundaryKind { NoSlip, FreeSlip, Periodic };

@@ -1,6 +1,8 @@
 // Diagonally preconditioned CG (see jacobi_cg.hpp).
 #include "fluid/jacobi_cg.hpp"
 
+#include "fluid/face_field.hpp"
+
 #include <cmath>
 
 namespace granula {
@@ -13,6 +15,7 @@ double JacobiCg::applyAndDot(const StencilSystem& A, const std::vector<double>& 
     const int nx = n_[0], ny = n_[1], nz = n_[2];
     const std::size_t sx = 1, sy = std::size_t(nx), sz = std::size_t(nx) * ny;
     double dotv = 0;
+#pragma omp parallel for schedule(static) reduction(+ : dotv) if (size() > kParallelCells)
     for (int k = 0; k < nz; ++k) {
         // Off-grid neighbours have zero coefficients (non-periodic) or wrap (periodic); a
         // clamped index keeps the access valid in the first case.
@@ -46,6 +49,8 @@ SolveStats JacobiCg::solve(const StencilSystem& A, const std::vector<double>& b,
     r_.resize(n), z_.resize(n), p_.resize(n), q_.resize(n);
     applyAndDot(A, x, q_);
     double bb = 0, rz = 0, rr = 0;
+    const bool parallel = n > kParallelCells;
+#pragma omp parallel for schedule(static) reduction(+ : bb, rz, rr) if (parallel)
     for (std::size_t c = 0; c < n; ++c) {
         bb += b[c] * b[c];
         r_[c] = b[c] - q_[c];
@@ -60,17 +65,19 @@ SolveStats JacobiCg::solve(const StencilSystem& A, const std::vector<double>& b,
         const double pq = applyAndDot(A, p_, q_);
         if (pq <= 0) break;
         const double a = rz / pq;
-        double rzNew = 0;
-        rr = 0;
+        double rzNew = 0, rrNew = 0;
+#pragma omp parallel for schedule(static) reduction(+ : rzNew, rrNew) if (parallel)
         for (std::size_t c = 0; c < n; ++c) {
             x[c] += a * p_[c];
             r_[c] -= a * q_[c];
             z_[c] = r_[c] / A.diag[c];
             rzNew += r_[c] * z_[c];
-            rr += r_[c] * r_[c];
+            rrNew += r_[c] * r_[c];
         }
+        rr = rrNew;
         const double beta = rzNew / rz;
         rz = rzNew;
+#pragma omp parallel for schedule(static) if (parallel)
         for (std::size_t c = 0; c < n; ++c) p_[c] = z_[c] + beta * p_[c];
         ++st.iterations;
     }
