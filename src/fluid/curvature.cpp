@@ -246,6 +246,16 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                 kappa[c] = -div;
                 ++st.normalDivergence;
             }
+    // An interface curved on less than two cells is not resolved, and what any estimator
+    // returns there is noise: a drying drop's surface wrapped around its particles gave
+    // |κ| ≈ 4/Δx, whose pressure jump σκ drove the gas to m/s. Cap it at a sphere of radius
+    // 2Δx (total curvature 2/R = 1/Δx); a resolved drop (R ≥ 2 cells) is not touched.
+    const double kMax = 1.0 / g.dx;
+    for (std::size_t c = 0; c < g.cells(); ++c)
+        if (hasKappa[c] && std::abs(kappa[c]) > kMax) {
+            kappa[c] = std::clamp(kappa[c], -kMax, kMax);
+            ++st.capped;
+        }
     return st;
 }
 

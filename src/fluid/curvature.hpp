@@ -12,7 +12,8 @@
 // (consistent with them, which is what lets a drop reach an exact balance), a least-squares
 // paraboloid through the PLIC fragment centroids of the block (Popinet, J. Comput. Phys. 228,
 // 2009), and the divergence of Youngs normals. Second-order accurate where heights
-// exist; needs the interface resolved by a few cells (radius of curvature >~ 2 Δx).
+// exist; needs the interface resolved by a few cells (radius of curvature >~ 2 Δx); beyond
+// that |κ| is capped at 1/Δx.
 #include "core/grid.hpp"
 
 #include <array>
@@ -27,6 +28,7 @@ struct CurvatureStats {
     int paraboloid = 0;     // from the paraboloid fit of interface points
     int neighbourMean = 0;
     int normalDivergence = 0;
+    int capped = 0; // cells whose |κ| was capped at 1/Δx (under-resolved)
 };
 
 // An α value this close to 0 or 1 counts as empty or full.
