@@ -121,7 +121,7 @@ int runFluidCase(const Case& c, const RunOptions& o) {
             const auto ev = applyEvaporation(g, s.alphaMutable(), s.curvature(), s.hasCurvature(),
                                              setup.evap, dt);
             evaporated += ev.volumeRemoved;
-            s.interfaceChanged();
+            s.alphaChangedBeforeStep();
         }
         last = s.step(dt);
         lastDt = dt;

@@ -86,7 +86,7 @@ DryingStepReport DryingRun::step(double maxDt) {
             r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),
                                              fluid_->hasCurvature(), evap_, r.dt, fallback);
         }
-        fluid_->interfaceChanged();
+        fluid_->alphaChangedBeforeStep();
     }
     timing_.evaporation += seconds(t0);
     t0 = std::chrono::steady_clock::now();

@@ -83,6 +83,11 @@ class FluidSolver {
     void setSphere(const Vec3& centre, double radius, int subSamples = 8);
     std::vector<double>& alphaMutable() { return alpha_; }
     void interfaceChanged(); // recompute ρ, η, κ after an outside change of α
+    // The same where step() follows at once (the evaporation sink): step() recomputes ρ, η
+    // and κ after advecting α, so the update here would be thrown away.
+    void alphaChangedBeforeStep() {
+        if (!opt_.advectInterface) interfaceChanged();
+    }
 
     StepReport step(double dt);
     TimeStepLimits timeStepLimits() const;

@@ -66,7 +66,7 @@ void declareDemKeys(Schema& s, DemKeyOptions o) {
     s.real("dem.rayleigh_fraction", "", "time step as a fraction of the Rayleigh time")
         .range(0.0, 0.5, true, false)
         .defaultsTo(0.2);
-    s.real("dem.skin", "m", "Verlet-list skin (unset: 0.2 radius)").positive().optional();
+    s.real("dem.skin", "m", "Verlet-list skin (unset: 0.4 radius)").positive().optional();
 
     s.vector("body.gravity", "m/s^2", "gravitational acceleration").defaultsTo(Vec3{});
     s.real("body.central_acceleration", "m/s^2", "uniform pull towards the insertion centre")
@@ -259,7 +259,9 @@ DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere) {
             {w.vector("point"), n / norm(n), w.boolean("cohesion"), w.boolean("friction"), {}, {}});
     }
 
-    const double skin = c.has("dem.skin") ? c.real("dem.skin") : 0.2 * s.radius;
+    // 0.4 r: in a drying run the list is rebuilt a quarter as often as with 0.2 r for a third
+    // more pairs to test, 26 % less DEM time (docs/BENCHMARKS.md).
+    const double skin = c.has("dem.skin") ? c.real("dem.skin") : 0.4 * s.radius;
     s.dem = std::make_unique<Dem>(std::move(p), s.material, std::move(walls), s.dt, skin);
     s.dem->body.gravity = c.vector("body.gravity");
     s.dem->body.centralAcceleration = c.real("body.central_acceleration");

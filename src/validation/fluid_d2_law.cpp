@@ -112,7 +112,7 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
         while (s.time() < window * (1 - 1e-12)) {
             const double dt = std::min(s.stableTimeStep(), window - s.time());
             applyEvaporation(g, s.alphaMutable(), s.curvature(), s.hasCurvature(), ep, dt);
-            s.interfaceChanged();
+            s.alphaChangedBeforeStep();
             s.step(dt);
         }
         const double V1 = s.liquidVolume();
