@@ -1,4 +1,6 @@
 // Reduced static-drop validation (MODEL.md §3): Laplace jump, parasitic currents, volume.
+#include "fluid/fluid_solver.hpp"
+#include "fluid/shapes.hpp"
 #include "validation/fluid_scenarios.hpp"
 #include "validation/validation.hpp"
 
@@ -110,4 +112,105 @@ TEST(FluidViscosity, TaylorGreenVortexDecaysAtTwoNuKSquared) {
         EXPECT_NEAR(s.maxSpeed() / expected, 1.0, 0.02);
         EXPECT_LT(s.divergenceNorm(), 1e-9 * U / h);
     }
+}
+
+namespace {
+// Σ ρ_f u_f ΔV over the active faces of a fully periodic box (face 0 of each axis stands for
+// the last one), with ρ_f the mean of the two cells as in the solver.
+Vec3 periodicMomentum(const FluidSolver& s) {
+    const Grid& g = s.grid();
+    const auto& rho = s.density();
+    auto cellOf = [&](int i, int j, int k) {
+        return g.index((i + g.nx) % g.nx, (j + g.ny) % g.ny, (k + g.nz) % g.nz);
+    };
+    Vec3 m;
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const std::size_t c = cellOf(i, j, k);
+                m.x += 0.5 * (rho[c] + rho[cellOf(i - 1, j, k)]) * s.faceVelocity().c[0](i, j, k);
+                m.y += 0.5 * (rho[c] + rho[cellOf(i, j - 1, k)]) * s.faceVelocity().c[1](i, j, k);
+                m.z += 0.5 * (rho[c] + rho[cellOf(i, j, k - 1)]) * s.faceVelocity().c[2](i, j, k);
+            }
+    return m * g.cellVolume();
+}
+} // namespace
+
+TEST(FluidSurfaceTension, ConservesMomentumOnAnAsymmetricDrop) {
+    // A drop with a smaller one fused to its side (a lopsided closed surface, at rest) in a
+    // periodic box: pressure and a closed surface exert no net force, so one step from rest
+    // leaves the momentum zero. The discrete curvature varies over the surface and its CSF sum
+    // does not vanish by itself; with the net force removed the momentum is round-off
+    // (1e-9 of the momentum the surface force moves), without it far from zero.
+    Grid g;
+    g.nx = g.ny = g.nz = 24;
+    g.dx = 1e-3 / 24;
+    FluidProperties f;
+    f.liquidDensity = 1000, f.gasDensity = 1;
+    f.liquidViscosity = f.gasViscosity = 0;
+    f.surfaceTension = 0.07;
+    double netWith = 0, netWithout = 0, scale = 0;
+    for (const bool conserve : {true, false}) {
+        FluidOptions o;
+        o.boundaries.fill(BoundaryKind::Periodic);
+        o.advectMomentum = false;
+        o.advectInterface = false;
+        o.conserveSurfaceMomentum = conserve;
+        FluidSolver s(g, f, o);
+        std::vector<double> big, small;
+        fillSphere(g, {0.45e-3, 0.5e-3, 0.5e-3}, 6.3 * g.dx, big, 8);
+        fillSphere(g, {0.68e-3, 0.53e-3, 0.48e-3}, 3.4 * g.dx, small, 8);
+        for (std::size_t c = 0; c < g.cells(); ++c)
+            s.alphaMutable()[c] = std::max(big[c], small[c]);
+        s.interfaceChanged();
+        s.step(0.5 * s.stableTimeStep());
+        const Vec3 m = periodicMomentum(s);
+        (conserve ? netWith : netWithout) = norm(m);
+        // The momentum the surface force moves: Σ ρ_f |u_f| ΔV.
+        if (!conserve) {
+            const auto& rho = s.density();
+            for (int c = 0; c < 3; ++c)
+                for (double v : s.faceVelocity().c[c].data) scale += std::abs(v);
+            scale *= *std::max_element(rho.begin(), rho.end()) * g.cellVolume();
+        }
+    }
+    ASSERT_GT(scale, 0);
+    EXPECT_LT(netWith, 1e-9 * scale);
+    EXPECT_GT(netWithout, 1e-4 * scale); // the test can fail: the error it guards against
+}
+
+TEST(FluidCurvature, CappedWhereTheInterfaceIsNotResolved) {
+    // A drop of one cell radius (2/R = 2/Δx) is not resolved: |κ| ≤ 1/Δx in every cell.
+    Grid g;
+    g.nx = g.ny = g.nz = 12;
+    g.dx = 1.0 / 12;
+    FluidSolver s(g, FluidProperties{}, FluidOptions{});
+    s.setSphere({0.5 + 0.01, 0.5, 0.5 - 0.02}, 1.0 * g.dx, 16);
+    int cells = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c)
+        if (s.hasCurvature()[c]) {
+            ++cells;
+            EXPECT_LE(std::abs(s.curvature()[c]) * g.dx, 1.0 + 1e-12);
+        }
+    EXPECT_GT(cells, 0);
+}
+
+TEST(FluidTimeStep, VolumeForceCountsAgainstTheCfl) {
+    // At rest with an acceleration a = f/ρ in one cell: (u + aΔt)Δt = C Δx gives
+    // Δt = √(CΔx/a); with a velocity u as well, the root of the quadratic.
+    Grid g;
+    g.nx = g.ny = g.nz = 8;
+    g.dx = 1e-4;
+    FluidProperties f;
+    f.surfaceTension = 0;
+    FluidOptions o;
+    FluidSolver s(g, f, o);
+    s.volumeForce().assign(g.cells(), Vec3{});
+    const std::size_t c = g.index(3, 4, 5);
+    s.volumeForce()[c] = {0, 3e4 * s.density()[c], 0}; // a = 3e4 m/s²
+    const double cdx = o.cfl * g.dx;
+    EXPECT_NEAR(s.timeStepLimits().advective / std::sqrt(cdx / 3e4), 1.0, 1e-12);
+    s.faceVelocityMutable().c[0](2, 2, 2) = 0.5;
+    const double dt = s.timeStepLimits().advective;
+    EXPECT_NEAR((0.5 + 3e4 * dt) * dt / cdx, 1.0, 1e-12);
 }

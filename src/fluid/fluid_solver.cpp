@@ -90,7 +90,18 @@ TimeStepLimits FluidSolver::timeStepLimits() const {
     TimeStepLimits l;
     const double inf = std::numeric_limits<double>::infinity();
     const double umax = maxSpeed();
-    l.advective = umax > 0 ? opt_.cfl * grid_.dx / umax : inf;
+    // The volume force (the particles' reaction) is explicit: the velocity it adds within
+    // the step counts against the CFL number too, (u + a Δt) Δt ≤ C Δx, with a the largest
+    // acceleration |f|/ρ of a cell. Without a force this is C Δx/u.
+    double amax = 0;
+    for (std::size_t c = 0; c < force_.size(); ++c)
+        if (const double f2 = dot(force_[c], force_[c]); f2 > 0)
+            amax = std::max(amax, std::sqrt(f2) / rho_[c]);
+    const double cdx = opt_.cfl * grid_.dx;
+    if (amax > 0)
+        l.advective = 2 * cdx / (umax + std::sqrt(umax * umax + 4 * amax * cdx));
+    else
+        l.advective = umax > 0 ? cdx / umax : inf;
     const double rhoBar = 0.5 * (props_.liquidDensity + props_.gasDensity);
     const double dx = grid_.dx;
     l.capillary =
