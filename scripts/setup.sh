@@ -5,5 +5,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-./build/granula run cases/cluster_collapse.toml -o runs/cluster_collapse
-echo "open runs/cluster_collapse/particles.pvd in ParaView; history in runs/cluster_collapse/history.csv"
+./build/granula run cases/spray_drying_quick.toml -o runs/spray_drying_quick
+echo "granule: runs/spray_drying_quick/cross_section.png and granule.json; open particles.pvd"
+echo "and fluid.pvd there in ParaView. The paper's base case (about half an hour on 2 cores):"
+echo "  ./build/granula run cases/spray_drying.toml"
