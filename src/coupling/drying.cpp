@@ -35,7 +35,9 @@ void DryingRun::updateSurface() {
         [&](auto& s) {
             using S = std::decay_t<decltype(s)>;
             if constexpr (std::is_same_v<S, AlphaGradientSurface> || std::is_same_v<S, PlicSurface>)
-                s.update(g, fluid_->alpha(), &fluid_->curvature());
+                // The curvature is for the pressure force only: not interpolated without it.
+                s.update(g, fluid_->alpha(),
+                         coupling_.params().pressure ? &fluid_->curvature() : nullptr);
         },
         coupling_.surface());
     if (coupling_.params().drag) {
