@@ -63,6 +63,9 @@ void declareFluidKeys(Schema& s) {
     s.real("solver.pressure_tolerance", "", "relative residual of the pressure solve")
         .range(1e-16, 1e-3)
         .defaultsTo(1e-10);
+    s.real("solver.viscous_tolerance", "", "relative residual of the implicit viscous solves")
+        .range(1e-16, 1e-2)
+        .defaultsTo(1e-6);
     s.boolean("solver.advect_momentum", "include u.grad(u)").defaultsTo(true);
 
     s.boolean("evaporation.enabled", "apply the evaporation sink of eq. 12").defaultsTo(false);
@@ -129,6 +132,7 @@ FluidOptions readFluidOptions(const Case& c) {
     o.cfl = c.real("solver.cfl");
     o.capillaryFactor = c.real("solver.capillary_factor");
     o.pressureTolerance = c.real("solver.pressure_tolerance");
+    o.viscousTolerance = c.real("solver.viscous_tolerance");
     o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
     o.advectMomentum = c.boolean("solver.advect_momentum");
     return o;
