@@ -12,7 +12,7 @@ from plot_common import plt, read_csv
 
 out = sys.argv[1]
 runs = [a.split(":", 1) for a in sys.argv[2:]]
-fig, axes = plt.subplots(1, len(runs), figsize=(2.2 * len(runs) + 0.3, 2.6), squeeze=False)
+fig, axes = plt.subplots(1, len(runs), figsize=(max(2.2 * len(runs) + 0.3, 5.0), 2.6), squeeze=False)
 sections = [read_csv(os.path.join(d, "cross_section.csv")) for d, _ in runs]
 lim = max([50.0] + [abs(v) * 1e6 + 15 for c in sections for v in c.get("x", []) + c.get("y", [])])
 for a, (d, title), c in zip(axes[0], runs, sections):
@@ -30,7 +30,7 @@ for a, (d, title), c in zip(axes[0], runs, sections):
     a.set_title(title, fontsize=7)
     a.text(0.03, 0.03, f"{g['packing_density_hull']:.3f}", fontsize=7, transform=a.transAxes)
 axes[0][0].set_ylabel(f"{2 * lim:.0f} µm", fontsize=7)
-fig.suptitle("cross-sections through the centre of mass (slab of two diameters); "
-             "number: packing density (hull)", fontsize=7)
+fig.suptitle("slabs of two diameters through the centre of mass; number: packing density (hull)",
+             fontsize=7)
 fig.tight_layout()
 fig.savefig(out, dpi=150)
