@@ -27,6 +27,7 @@ std::string tomlText(const toml::node& n) {
         if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
         return t;
     }
+    if (auto t = n.as_string()) return t->get(); // plic, not 'plic': names and tables
     std::ostringstream s;
     n.visit([&](const auto& v) { s << v; });
     return s.str();

@@ -187,9 +187,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "\n";
     for (std::size_t i = 0; i < st.runs.size(); ++i) {
         md << "| [" << st.runs[i].name << "](" << st.runs[i].name << "/) |";
-        for (const auto& k : st.keys)
-            for (const auto& [rk, v] : st.runs[i].values)
-                if (rk == k) md << " " << v << " |";
+        for (const auto& k : st.keys) {
+            std::string v = "(base case)"; // a row that does not set the key
+            for (const auto& [rk, rv] : st.runs[i].values)
+                if (rk == k) v = rv;
+            if (v.size() > 1 && v.front() == '"') v = v.substr(1, v.size() - 2);
+            md << " " << v << " |";
+        }
         auto get = [&](const char* f) {
             auto it = results[i].find(f);
             return it == results[i].end() ? std::string("—") : it->second;

@@ -43,6 +43,22 @@ SLURM_ARRAY_TASK_ID=1 SLURM_CPUS_PER_TASK=1 GRANULA="$granula" bash "$script" > 
 "$granula" sweep "$out/study.toml" -o "$out/slurm" --collect > "$out/log4.txt" || true
 grep -q "collected 1 of 4" "$out/log4.txt"
 test "$(grep -c ',missing,' "$out/slurm/results.csv")" -eq 3
+# Explicit rows, one setting a string key: the run is named without quotes, the key reaches the
+# run as a bare --set value, and the report marks the keys a row leaves to the base case.
+cat > "$out/rows.toml" <<'TOML'
+[study]
+base = "base.toml"
+[[rows]]
+"particles.cohesion_dry" = 75e3
+[[rows]]
+"insertion.region" = "centres"
+TOML
+"$granula" sweep "$out/rows.toml" -o "$out/rows" --emit slurm > /dev/null
+grep -q -- "--set 'insertion.region=centres'" "$out/rows/sweep.slurm"
+SLURM_ARRAY_TASK_ID=1 SLURM_CPUS_PER_TASK=1 GRANULA="$granula" bash "$out/rows/sweep.slurm" > /dev/null
+test -f "$out/rows/region-centres/granule.json"
+"$granula" sweep "$out/rows.toml" -o "$out/rows" --collect > /dev/null || true
+grep -q "| \[region-centres\](region-centres/) | (base case) | centres |" "$out/rows/REPORT.md"
 # Bad studies are refused before any run, naming the key.
 bad() { # pattern, then the [axes] body
   printf '[study]\nbase = "base.toml"\n[axes]\n%s\n' "$2" > "$out/bad.toml"
