@@ -29,7 +29,7 @@ for a, (d, title), c in zip(axes[0], runs, sections):
         g = json.load(f)
     a.set_title(title, fontsize=7)
     a.text(0.03, 0.03, f"{g['packing_density_hull']:.3f}", fontsize=7, transform=a.transAxes)
-axes[0][0].set_ylabel(f"{2 * lim:.0f} µm", fontsize=7)
+axes[0][0].set_ylabel(f"frame {2 * lim:.0f} µm wide", fontsize=7)
 fig.suptitle("slabs of two diameters through the centre of mass; number: packing density (hull)",
              fontsize=7)
 fig.tight_layout()
