@@ -350,6 +350,33 @@ TEST(Coupling, SpreadReactionConservesMomentum) {
     Vec3 sum;
     for (const auto& d : density) sum += d * g.cellVolume();
     EXPECT_NEAR(norm(sum + total), 0.0, 1e-12 * norm(total));
+    // Onto the liquid only: particles whose stencils straddle a flat liquid (k < 3) / gas
+    // boundary put no reaction into the gas (the plain weights put half of it there), and the
+    // sum is still minus their force.
+    std::vector<double> alpha(g.cells(), 1.0);
+    for (int k = 3; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) alpha[g.index(i, j, k)] = 0.0;
+    Particles q;
+    std::uniform_real_distribution<double> zBand(2.6 * g.dx, 3.4 * g.dx);
+    Vec3 qTotal;
+    for (int i = 0; i < 20; ++i) {
+        q.add({u(rng), u(rng), zBand(rng)}, {}, r, 2000);
+        q.external.back() = {f(rng), f(rng), f(rng)};
+        qTotal += q.external.back();
+    }
+    std::vector<Vec3> plain, liquidOnly;
+    spreadReaction(g, q, plain);
+    spreadReaction(g, q, liquidOnly, &alpha);
+    Vec3 sumLiquid;
+    double gasPlain = 0, gasLiquid = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+        sumLiquid += liquidOnly[c] * g.cellVolume();
+        if (alpha[c] == 0.0) gasPlain += norm(plain[c]), gasLiquid += norm(liquidOnly[c]);
+    }
+    EXPECT_GT(gasPlain, 0.0); // the test can tell the two apart
+    EXPECT_EQ(gasLiquid, 0.0);
+    EXPECT_NEAR(norm(sumLiquid + qTotal), 0.0, 1e-12 * norm(qTotal));
     // The same weights interpolate: a uniform field comes back exactly.
     const std::vector<Vec3> uniform(g.cells(), Vec3(1, 2, 3));
     EXPECT_NEAR(norm(interpolateVector(g, uniform, p.position[3]) - Vec3(1, 2, 3)), 0, 1e-14);

@@ -13,6 +13,17 @@
 
 using namespace granula;
 
+namespace {
+// One fluid (water-like on both sides of any interface), no surface tension.
+FluidProperties water() {
+    FluidProperties f;
+    f.liquidDensity = f.gasDensity = 1000;
+    f.liquidViscosity = f.gasViscosity = 1e-3;
+    f.surfaceTension = 0;
+    return f;
+}
+} // namespace
+
 TEST(FluidStaticDrop, ReducedValidationPasses) {
     const auto dir = std::filesystem::temp_directory_path() / "granula_test_static_drop";
     std::filesystem::create_directories(dir);
@@ -53,10 +64,7 @@ TEST(FluidViscosity, PeriodicShearWaveDecaysAtNuKSquared) {
     Grid g;
     g.nx = 4, g.ny = 32, g.nz = 4;
     g.dx = 1e-3 / 32;
-    FluidProperties f;
-    f.liquidDensity = f.gasDensity = 1000;
-    f.liquidViscosity = f.gasViscosity = 1e-3;
-    f.surfaceTension = 0;
+    const FluidProperties f = water();
     FluidOptions o;
     o.boundaries.fill(BoundaryKind::Periodic);
     FluidSolver s(g, f, o);
@@ -87,10 +95,7 @@ TEST(FluidViscosity, TaylorGreenVortexDecaysAtTwoNuKSquared) {
         Grid g;
         g.nx = g.ny = 32, g.nz = 3;
         g.dx = 1e-3 / 32;
-        FluidProperties f;
-        f.liquidDensity = f.gasDensity = 1000;
-        f.liquidViscosity = f.gasViscosity = 1e-3;
-        f.surfaceTension = 0;
+        const FluidProperties f = water();
         FluidOptions o;
         o.boundaries.fill(BoundaryKind::Periodic);
         o.advectMomentum = false;

@@ -14,6 +14,12 @@ namespace {
 
 constexpr double kTouch = 1.0 + 1e-9; // touching spheres (lattices) count as in contact
 
+// Centre of the lens of two overlapping spheres at distance d: on the plane of their
+// intersection circle, where each lens is taken out of the profiles.
+Vec3 lensCentre(const Vec3& xi, const Vec3& xj, double ri, double rj, double d) {
+    return xi + ((d * d + ri * ri - rj * rj) / (2.0 * d * d)) * (xj - xi);
+}
+
 // Calls f(i, j, d) for every pair within r_i + r_j (times kTouch), using a hash of cells.
 template <class F>
 void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&& f) {
@@ -133,8 +139,7 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
         ++contacts;
         const double lens = lensVolume(r[i], r[j], d);
         m.solidVolume -= lens;
-        const Vec3 n = (x[j] - x[i]) / d;
-        lenses.push_back({x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * n, lens});
+        lenses.push_back({lensCentre(x[i], x[j], r[i], r[j], d), lens});
     });
     m.meanCoordination = 2.0 * double(contacts) / double(x.size());
 
@@ -173,9 +178,8 @@ std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vect
     // Overlaps are counted once: each lens is taken out of the balls that hold its contact
     // point (with overlaps of a quarter radius they are several per cent of the solid).
     forEachContact(x, r, [&](std::uint32_t i, std::uint32_t j, double d) {
-        const Vec3 u = (x[j] - x[i]) / d;
-        const Vec3 contact = x[i] + ((d * d + r[i] * r[i] - r[j] * r[j]) / (2.0 * d)) * u;
-        const double s = norm(contact - centre), lens = lensVolume(r[i], r[j], d);
+        const double s = norm(lensCentre(x[i], x[j], r[i], r[j], d) - centre);
+        const double lens = lensVolume(r[i], r[j], d);
         for (int k = 1; k <= n; ++k)
             if (s < k * width) inBall[k] -= lens;
     });

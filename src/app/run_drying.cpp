@@ -194,8 +194,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
-        const double maxDt = std::max(toEvent, 0.1 * fluid.stableTimeStep());
-        const double tNext = fluid.time() + std::min(maxDt, fluid.stableTimeStep());
+        const double stable = fluid.stableTimeStep(); // a pass over the grid: once
+        const double maxDt = std::max(toEvent, 0.1 * stable);
+        const double tNext = fluid.time() + std::min(maxDt, stable);
         // The step that may end the run records too (its last row and snapshot): near the end
         // time, or when the liquid left is within two steps' evaporation of dry.
         const bool mayEnd =

@@ -146,7 +146,6 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
                 std::string v;
                 for (const auto& [rk, rv] : st.runs[i].values)
                     if (rk == k) v = rv;
-                if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
                 csv << "," << v;
             }
             for (const auto& f : figures) {
@@ -191,7 +190,6 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
             std::string v = "(base case)"; // a row that does not set the key
             for (const auto& [rk, rv] : st.runs[i].values)
                 if (rk == k) v = rv;
-            if (v.size() > 1 && v.front() == '"') v = v.substr(1, v.size() - 2);
             md << " " << v << " |";
         }
         auto get = [&](const char* f) {

@@ -56,10 +56,7 @@ double seconds(std::chrono::steady_clock::time_point since) {
 void DryingRun::couplingForces(Particles& p) {
     const auto t0 = std::chrono::steady_clock::now();
     coupling_.apply(p);
-    if (reactionToLiquid_)
-        spreadReactionToLiquid(fluid_->grid(), p, fluid_->alpha(), reaction_);
-    else
-        spreadReaction(fluid_->grid(), p, reaction_);
+    spreadReaction(fluid_->grid(), p, reaction_, reactionToLiquid_ ? &fluid_->alpha() : nullptr);
     for (const auto& f : p.external) couplingSum_ += f;
     timing_.coupling += seconds(t0);
 }

@@ -36,7 +36,7 @@ class DryingRun {
   public:
     DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> dem,
               ParticleSurfaceCoupling coupling, bool evaporation, EvaporationParams evap,
-              double demTimeStep, bool reactionToLiquid = false);
+              double demTimeStep, bool reactionToLiquid = true);
 
     DryingStepReport step(double maxDt);
 

@@ -22,15 +22,13 @@ inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, con
 }
 
 // Adds the reaction of every particle's coupling force (particles.external) to forceDensity
-// (one Vec3 per cell, resized if needed). Serial: called once per fluid step, O(particles).
-void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity);
-
-// The same, with the trilinear weights multiplied by the liquid fraction of each cell and
-// renormalised (w_c alpha_c / sum w alpha): the reaction goes to the liquid the particle pulls
-// on, not to the gas beside it, and still sums to minus the particle's force. Where none of
-// the eight cells holds liquid, the plain weights. (An option, not MODEL.md's default: see
-// docs/VALIDATION.md, "Coupled drying".)
-void spreadReactionToLiquid(const Grid& g, const Particles& p, const std::vector<double>& alpha,
-                            std::vector<Vec3>& forceDensity);
+// (one Vec3 per cell, resized if needed). Serial, O(particles): called at every DEM sub-step.
+// With `liquid` (the cells' liquid fraction α) the weights are multiplied by α and
+// renormalised (w_c α_c / Σ w α): the reaction goes to the liquid the particle pulls on, not
+// to the gas beside it, and still sums to minus the particle's force; where none of the eight
+// cells holds liquid, the plain weights. The drying run's default (docs/VALIDATION.md,
+// "Coupled drying"); without it, MODEL.md eq. 13 literally.
+void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity,
+                    const std::vector<double>* liquid = nullptr);
 
 } // namespace granula
