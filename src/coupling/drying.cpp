@@ -15,8 +15,6 @@ DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> de
     : fluid_(std::move(fluid)), dem_(std::move(dem)), coupling_(std::move(coupling)),
       evaporation_(evaporation), evap_(evap), demDt_(demTimeStep),
       reactionToLiquid_(reactionToLiquid), initialVolume_(fluid_->liquidVolume()) {
-    const Grid& g = fluid_->grid();
-    reaction_.assign(g.cells(), Vec3{});
     updateSurface();
     // Contacts that exist before the liquid is known were classified dry by the engine's
     // first evaluation: classify them again by the liquid fraction at their contact points.
@@ -25,8 +23,6 @@ DryingRun::DryingRun(std::unique_ptr<FluidSolver> fluid, std::unique_ptr<Dem> de
     dem_->couplingForces = [this](double, Particles& p) { couplingForces(p); };
     // The first half kick of the first step needs the coupling forces of the initial state.
     dem_->computeForces();
-    std::fill(reaction_.begin(), reaction_.end(), Vec3{});
-    couplingSum_ = Vec3{};
 }
 
 void DryingRun::updateSurface() {
@@ -56,8 +52,9 @@ double seconds(std::chrono::steady_clock::time_point since) {
 void DryingRun::couplingForces(Particles& p) {
     const auto t0 = std::chrono::steady_clock::now();
     coupling_.apply(p);
-    spreadReaction(fluid_->grid(), p, reaction_, reactionToLiquid_ ? &fluid_->alpha() : nullptr);
-    for (const auto& f : p.external) couplingSum_ += f;
+    const std::size_t n = p.size();
+    externalSum_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) externalSum_[i] += p.external[i];
     timing_.coupling += seconds(t0);
 }
 
@@ -98,17 +95,26 @@ DryingStepReport DryingRun::step(double maxDt) {
     timing_.transfer += seconds(t0);
     t0 = std::chrono::steady_clock::now();
     // 5. DEM sub-steps, coupling forces at every one
-    std::fill(reaction_.begin(), reaction_.end(), Vec3{});
-    couplingSum_ = Vec3{};
+    std::fill(externalSum_.begin(), externalSum_.end(), Vec3{});
     dem_->setDt(r.dt / r.substeps);
     for (int s = 0; s < r.substeps; ++s) dem_->step();
     timing_.dem += seconds(t0);
-    // 6. particles -> fluid: the mean over the sub-steps
+    // 6. particles -> fluid: the mean over the sub-steps of each particle's force, spread
+    // from where the particle ended the step. Within one fluid step a particle moves a tiny
+    // fraction of a cell (~1e-4 Δx), so this is the sub-steps' own spreading to that
+    // fraction, at a seventeenth to a fiftieth of the cost; the sum is exact either way.
+    t0 = std::chrono::steady_clock::now();
     const double w = 1.0 / r.substeps;
+    couplingForce_ = Vec3{};
+    for (auto& f : externalSum_) {
+        f *= w;
+        couplingForce_ += f;
+    }
     auto& f = fluid_->volumeForce();
-    f.resize(reaction_.size());
-    for (std::size_t c = 0; c < reaction_.size(); ++c) f[c] = w * reaction_[c];
-    couplingForce_ = w * couplingSum_;
+    f.assign(fluid_->grid().cells(), Vec3{});
+    spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f,
+                   reactionToLiquid_ ? &fluid_->alpha() : nullptr);
+    timing_.coupling += seconds(t0);
     return r;
 }
 

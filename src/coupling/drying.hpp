@@ -10,9 +10,10 @@
 //   4. fluid -> particles: the surface representation takes the new alpha (and the velocity
 //      field, for the drag);
 //   5. DEM sub-steps; at each, the coupling forces are evaluated at the particles' current
-//      positions (the engine's hook), and their reaction is spread onto the grid;
-//   6. particles -> fluid: the spread reaction, averaged over the sub-steps, is the force
-//      density of the next fluid step (eq. 13: it sums to minus the particles' coupling force).
+//      positions (the engine's hook) and summed per particle;
+//   6. particles -> fluid: each particle's force, averaged over the sub-steps, is spread onto
+//      the grid from where the particle ended the step: the force density of the next fluid
+//      step (eq. 13: it sums to minus the particles' coupling force).
 //
 // The alpha field carries the suspension (liquid and particles: alpha = 1 throughout the drop,
 // MODEL.md §2), so "liquid left" is the alpha volume over its initial value.
@@ -76,8 +77,8 @@ class DryingRun {
     bool reactionToLiquid_;
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;
-    std::vector<Vec3> reaction_; // spread reaction, summed over the sub-steps of a step
-    Vec3 couplingSum_, couplingForce_;
+    std::vector<Vec3> externalSum_; // each particle's coupling force, summed over sub-steps
+    Vec3 couplingForce_;
     Timing timing_;
 };
 

@@ -21,14 +21,20 @@ inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, con
     return v;
 }
 
-// Adds the reaction of every particle's coupling force (particles.external) to forceDensity
-// (one Vec3 per cell, resized if needed). Serial, O(particles): called at every DEM sub-step.
+// Adds the reaction of the forces `force` on particles at `position` to forceDensity (one
+// Vec3 per cell, resized if needed). Serial, O(particles).
 // With `liquid` (the cells' liquid fraction α) the weights are multiplied by α and
 // renormalised (w_c α_c / Σ w α): the reaction goes to the liquid the particle pulls on, not
 // to the gas beside it, and still sums to minus the particle's force; where none of the eight
 // cells holds liquid, the plain weights. The drying run's default (docs/VALIDATION.md,
 // "Coupled drying"); without it, MODEL.md eq. 13 literally.
-void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity,
+void spreadReaction(const Grid& g, const std::vector<Vec3>& position,
+                    const std::vector<Vec3>& force, std::vector<Vec3>& forceDensity,
                     const std::vector<double>* liquid = nullptr);
+// The same for every particle's coupling force (particles.external).
+inline void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity,
+                           const std::vector<double>* liquid = nullptr) {
+    spreadReaction(g, p.position, p.external, forceDensity, liquid);
+}
 
 } // namespace granula
