@@ -382,6 +382,40 @@ TEST(Coupling, SpreadReactionConservesMomentum) {
     EXPECT_NEAR(norm(interpolateVector(g, uniform, p.position[3]) - Vec3(1, 2, 3)), 0, 1e-14);
 }
 
+TEST(Coupling, SpreadDragIsMinusTheParticlesDragAtTheFluidVelocity) {
+    // The drag's reaction as a linear drag f = b − K u: for any uniform fluid velocity U,
+    // Σ (b − K U) V = −Σ γ (U − v), with the plain and the liquid weights alike.
+    Grid g;
+    g.nx = g.ny = g.nz = 6;
+    g.dx = 20e-6;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 6 * 20e-6), v(-1e-2, 1e-2), gam(0, 2e-5);
+    std::vector<Vec3> x, vel;
+    std::vector<double> coefficient;
+    for (int i = 0; i < 40; ++i) {
+        x.push_back({u(rng), u(rng), u(rng)});
+        vel.push_back({v(rng), v(rng), v(rng)});
+        coefficient.push_back(i % 5 == 0 ? 0.0 : gam(rng)); // some particles without drag
+    }
+    std::vector<double> alpha(g.cells());
+    for (std::size_t c = 0; c < g.cells(); ++c) alpha[c] = (c % 7) / 6.0;
+    const Vec3 U{3e-3, -2e-3, 1e-3};
+    Vec3 particles;
+    for (std::size_t i = 0; i < x.size(); ++i) particles += coefficient[i] * (U - vel[i]);
+    const std::vector<double>* noWeights = nullptr;
+    for (const std::vector<double>* liquid : {noWeights, (const std::vector<double>*)&alpha}) {
+        std::vector<double> K;
+        std::vector<Vec3> b;
+        spreadDrag(g, x, coefficient, vel, K, b, liquid);
+        Vec3 fluid;
+        for (std::size_t c = 0; c < g.cells(); ++c) {
+            EXPECT_GE(K[c], 0.0);
+            fluid += (b[c] - K[c] * U) * g.cellVolume();
+        }
+        EXPECT_NEAR(norm(fluid + particles), 0.0, 1e-12 * norm(particles));
+    }
+}
+
 TEST(CapillaryCase, ModeByNameAndCrossKeyChecks) {
     Schema s;
     declareCapillaryKeys(s);

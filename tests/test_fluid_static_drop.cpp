@@ -219,3 +219,32 @@ TEST(FluidTimeStep, VolumeForceCountsAgainstTheCfl) {
     const double dt = s.timeStepLimits().advective;
     EXPECT_NEAR((0.5 + 3e4 * dt) * dt / cdx, 1.0, 1e-12);
 }
+
+TEST(FluidDrag, ImplicitLinearDragRelaxesWithoutOvershoot) {
+    // One fluid at rest in a periodic box, pulled by a uniform linear drag f = K (V − u)
+    // with Δt K/ρ = 50: the explicit update would overshoot V by a factor 49 and grow; the
+    // implicit one gives u_{n+1} = (u_n + λ V)/(1 + λ), λ = Δt K/ρ, rising monotonically to V.
+    Grid g;
+    g.nx = g.ny = g.nz = 8;
+    g.dx = 1e-4;
+    FluidProperties f;
+    f.surfaceTension = 0;
+    FluidOptions o;
+    o.boundaries.fill(BoundaryKind::Periodic);
+    FluidSolver s(g, f, o);
+    const double dt = 1e-5, rho = f.gasDensity, K = 50 * rho / dt, lambda = dt * K / rho;
+    const Vec3 V{0.02, 0, -0.01};
+    s.dragCoefficient().assign(g.cells(), K);
+    s.dragSource().assign(g.cells(), K * V);
+    Vec3 expected;
+    for (int n = 0; n < 5; ++n) {
+        s.step(dt);
+        expected = (expected + lambda * V) * (1.0 / (1 + lambda));
+        for (int c : {0, 2}) {
+            const FaceComponent& uc = s.faceVelocity().c[c];
+            EXPECT_NEAR(uc(3, 4, 5), expected[c], 1e-12 * norm(V));
+            EXPECT_LE(std::abs(uc(3, 4, 5)), std::abs(V[c]) * (1 + 1e-12));
+        }
+        EXPECT_NEAR(s.faceVelocity().c[1](2, 2, 2), 0.0, 1e-12 * norm(V));
+    }
+}

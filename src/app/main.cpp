@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"slurm"}));
     sweep->add_flag("--collect", collect,
                     "only gather finished runs into results.csv, figures, REPORT.md");
+    std::vector<std::string> sweepSet;
+    sweep->add_option("--set", sweepSet,
+                      "set a case key in every run: --set key=value (repeatable; not an axis)");
 
     CLI11_PARSE(app, argc, argv);
     emitSlurm = emit == "slurm";
@@ -145,7 +148,7 @@ int main(int argc, char** argv) {
         }
         if (*analyze) return analyzeRun(runDir, snapshot);
         if (*sweep) {
-            const Study st = readStudy(studyFile);
+            const Study st = readStudy(studyFile, sweepSet);
             SweepOptions so;
             so.outputDir = outDir.empty() ? std::filesystem::path("runs") /
                                                 std::filesystem::path(studyFile).stem()

@@ -92,6 +92,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         for (int d = 0; d < 3; ++d)
             fluid.faceVelocityMutable().c[d].data = r.read<double>("fluid.u" + std::to_string(d));
         fluid.volumeForce() = r.read<Vec3>("fluid.force");
+        fluid.dragCoefficient() = r.read<double>("fluid.drag_coefficient");
+        fluid.dragSource() = r.read<Vec3>("fluid.drag_source");
         fluid.restoreState(r.value<double>("fluid.time"), r.value<long>("fluid.steps"),
                            r.read<double>("fluid.pressure"));
         fluid.interfaceChanged();
@@ -112,6 +114,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         for (int d = 0; d < 3; ++d)
             w.write("fluid.u" + std::to_string(d), fluid.faceVelocity().c[d].data);
         w.write("fluid.force", fluid.volumeForce());
+        w.write("fluid.drag_coefficient", fluid.dragCoefficient());
+        w.write("fluid.drag_source", fluid.dragSource());
         w.write("fluid.pressure", fluid.pressure());
         w.value("fluid.time", fluid.time());
         w.value("fluid.steps", fluid.steps());

@@ -50,7 +50,7 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
 
 } // namespace
 
-Study readStudy(const std::filesystem::path& file) {
+Study readStudy(const std::filesystem::path& file, const std::vector<std::string>& set) {
     Study st;
     st.file = file;
     const toml::table t = readTomlFile(file, "study file");
@@ -148,6 +148,19 @@ Study readStudy(const std::filesystem::path& file) {
         }
         for (auto& run : st.runs) run.values.insert(run.values.end(), common.begin(), common.end());
         for (const auto& [k, v] : common) st.fixed.push_back(k);
+    }
+    // --set key=value: like [fixed], given on the command line (e.g. a reduced study).
+    for (const std::string& kv : set) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw CaseError("--set", fmt::format("--set {}: expected key=value", kv));
+        const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+        if (std::find(st.keys.begin(), st.keys.end(), key) != st.keys.end())
+            throw CaseError(key, fmt::format("--set {}: '{}' is an axis of the study {}", kv, key,
+                                             file.string()));
+        for (auto& run : st.runs) run.values.emplace_back(key, value);
+        st.fixed.push_back(key);
+        st.commandLineSet.push_back(kv);
     }
     if (const auto* plot = t["plot"].as_table()) {
         st.hasPlot = true;

@@ -30,14 +30,16 @@ struct Study {
     std::filesystem::path baseCase;
     std::string title;
     std::vector<std::string> keys;  // the varied keys (sorted by name)
-    std::vector<std::string> fixed; // keys set alike in every run
+    std::vector<std::string> fixed; // keys set alike in every run ([fixed] and --set)
+    std::vector<std::string> commandLineSet; // the --set key=value of the sweep command
     std::vector<StudyRun> runs;
     bool hasPlot = false;
     StudyPlot plot;
 };
 
-// Reads and checks the study (every run's case is parsed with its overrides). Throws
-// CaseError naming the study key or the case key at fault.
-Study readStudy(const std::filesystem::path& file);
+// Reads and checks the study (every run's case is parsed with its overrides), with `set`
+// ("key=value", not an axis) applied to every run. Throws CaseError naming the study key or
+// the case key at fault.
+Study readStudy(const std::filesystem::path& file, const std::vector<std::string>& set = {});
 
 } // namespace granula

@@ -1,5 +1,6 @@
 #include "app/sweep.hpp"
 
+#include "core/error.hpp"
 #include "io/plot.hpp"
 #include "io/progress.hpp"
 
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <fcntl.h>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -205,9 +207,32 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     return done == st.runs.size() ? 0 : 1;
 }
 
+namespace {
+// The --set list a study directory's runs were made with: a resume (or a job script) with
+// another list would mix runs of two different studies under the same names.
+void checkCommandLineSet(const Study& st, const std::filesystem::path& dir) {
+    std::string now;
+    for (const auto& kv : st.commandLineSet) now += kv + "\n";
+    const auto file = dir / "sweep_set.txt";
+    if (std::filesystem::exists(file)) {
+        std::ifstream in(file);
+        const std::string before((std::istreambuf_iterator<char>(in)), {});
+        if (before != now)
+            throw CaseError("--set", fmt::format("{} was swept with --set {}; this sweep has {}: "
+                                                 "give another -o",
+                                                 dir.string(),
+                                                 before.empty() ? "(none)" : before,
+                                                 now.empty() ? "(none)" : now));
+        return;
+    }
+    std::ofstream(file) << now;
+}
+} // namespace
+
 int runSweep(const Study& st, const SweepOptions& o) {
     std::filesystem::create_directories(o.outputDir);
     const auto exe = selfExecutable();
+    if (!o.collectOnly) checkCommandLineSet(st, o.outputDir);
     if (o.emitSlurm) {
         const auto script = slurmScript(st, o.outputDir, exe);
         std::ofstream(o.outputDir / "sweep.slurm") << script;

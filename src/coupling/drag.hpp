@@ -13,8 +13,12 @@
 
 namespace granula {
 
+inline double stokesDragCoefficient(double eta, double r) {
+    return 6.0 * std::numbers::pi * eta * r; // kg/s
+}
+
 inline Vec3 stokesDrag(double eta, double r, const Vec3& fluidVelocity, const Vec3& v) {
-    return (6.0 * std::numbers::pi * eta * r) * (fluidVelocity - v);
+    return stokesDragCoefficient(eta, r) * (fluidVelocity - v);
 }
 
 inline double blendedViscosity(double liquid, double gas, double alpha) {

@@ -51,10 +51,22 @@ double seconds(std::chrono::steady_clock::time_point since) {
 
 void DryingRun::couplingForces(Particles& p) {
     const auto t0 = std::chrono::steady_clock::now();
-    coupling_.apply(p);
     const std::size_t n = p.size();
     externalSum_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) externalSum_[i] += p.external[i];
+    if (coupling_.params().drag) {
+        // The drag's reaction goes to the fluid as an implicit linear drag: its coefficient
+        // and the particle velocity it pulls towards are summed apart from the rest.
+        coupling_.apply(p, &split_);
+        dragSum_.resize(n), dragVelocitySum_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            externalSum_[i] += split_.explicitPart[i];
+            dragSum_[i] += split_.coefficient[i];
+            dragVelocitySum_[i] += split_.coefficient[i] * p.velocity[i];
+        }
+    } else {
+        coupling_.apply(p);
+        for (std::size_t i = 0; i < n; ++i) externalSum_[i] += p.external[i];
+    }
     timing_.coupling += seconds(t0);
 }
 
@@ -96,6 +108,8 @@ DryingStepReport DryingRun::step(double maxDt) {
     t0 = std::chrono::steady_clock::now();
     // 5. DEM sub-steps, coupling forces at every one
     std::fill(externalSum_.begin(), externalSum_.end(), Vec3{});
+    std::fill(dragSum_.begin(), dragSum_.end(), 0.0);
+    std::fill(dragVelocitySum_.begin(), dragVelocitySum_.end(), Vec3{});
     dem_->setDt(r.dt / r.substeps);
     for (int s = 0; s < r.substeps; ++s) dem_->step();
     timing_.dem += seconds(t0);
@@ -112,8 +126,22 @@ DryingStepReport DryingRun::step(double maxDt) {
     }
     auto& f = fluid_->volumeForce();
     f.assign(fluid_->grid().cells(), Vec3{});
-    spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f,
-                   reactionToLiquid_ ? &fluid_->alpha() : nullptr);
+    const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
+    spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
+    if (coupling_.params().drag) {
+        // Mean coefficient γ̄ and mean pull γ̄ v̄ over the sub-steps.
+        std::vector<double>& K = fluid_->dragCoefficient();
+        std::vector<Vec3>& b = fluid_->dragSource();
+        K.assign(fluid_->grid().cells(), 0.0);
+        b.assign(fluid_->grid().cells(), Vec3{});
+        for (std::size_t i = 0; i < dragSum_.size(); ++i) {
+            dragSum_[i] *= w;
+            dragVelocitySum_[i] *= w;
+            if (dragSum_[i] > 0) dragVelocitySum_[i] *= 1.0 / dragSum_[i]; // v̄
+        }
+        spreadDrag(fluid_->grid(), dem_->particles().position, dragSum_, dragVelocitySum_, K, b,
+                   liquid);
+    }
     timing_.coupling += seconds(t0);
     return r;
 }

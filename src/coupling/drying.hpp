@@ -53,7 +53,9 @@ class DryingRun {
     double meanDistanceToCentre() const;
     // Momentum balance of the last step: the particles' coupling force summed over particles
     // and averaged over the sub-steps, and the force density handed to the fluid summed over
-    // the grid (times the cell volume). They are equal and opposite.
+    // the grid (times the cell volume). They are equal and opposite. With the drag on, both
+    // leave the drag out: its reaction is the fluid's implicit linear drag, which equals
+    // minus the particles' drag at the fluid's new velocity (the particles saw the old one).
     Vec3 lastCouplingForce() const { return couplingForce_; }
     Vec3 lastReactionForce() const;
     double demTimeStep() const { return demDt_; }
@@ -77,7 +79,12 @@ class DryingRun {
     bool reactionToLiquid_;
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;
-    std::vector<Vec3> externalSum_; // each particle's coupling force, summed over sub-steps
+    // Each particle's coupling force summed over the sub-steps (without the drag, where the
+    // drag is on), and its drag coefficient γ and γ v.
+    std::vector<Vec3> externalSum_;
+    std::vector<double> dragSum_;
+    std::vector<Vec3> dragVelocitySum_;
+    DragSplit split_;
     Vec3 couplingForce_;
     Timing timing_;
 };

@@ -6,6 +6,20 @@ namespace {
 bool isZero(const Vec3& f) {
     return f.x == 0.0 && f.y == 0.0 && f.z == 0.0;
 }
+
+
+// The trilinear stencil of x, its weights times α and renormalised where `liquid` is given
+// and the eight cells hold any.
+TrilinearStencil reactionStencil(const Grid& g, const Vec3& x, const std::vector<double>* liquid) {
+    TrilinearStencil s = trilinearStencil(g, x);
+    if (liquid) {
+        double sum = 0.0;
+        for (int m = 0; m < 8; ++m) sum += s.weight[m] * (*liquid)[s.cell[m]];
+        if (sum > 1e-12)
+            for (int m = 0; m < 8; ++m) s.weight[m] *= (*liquid)[s.cell[m]] / sum;
+    }
+    return s;
+}
 } // namespace
 
 void spreadReaction(const Grid& g, const std::vector<Vec3>& position,
@@ -16,15 +30,27 @@ void spreadReaction(const Grid& g, const std::vector<Vec3>& position,
     for (std::size_t i = 0; i < position.size(); ++i) {
         // Most particles of a drop sit inside the liquid, where no coupling force acts.
         if (isZero(force[i])) continue;
-        TrilinearStencil s = trilinearStencil(g, position[i]);
-        if (liquid) {
-            double sum = 0.0;
-            for (int m = 0; m < 8; ++m) sum += s.weight[m] * (*liquid)[s.cell[m]];
-            if (sum > 1e-12)
-                for (int m = 0; m < 8; ++m) s.weight[m] *= (*liquid)[s.cell[m]] / sum;
-        }
+        const TrilinearStencil s = reactionStencil(g, position[i], liquid);
         const Vec3 f = -invV * force[i];
         for (int m = 0; m < 8; ++m) forceDensity[s.cell[m]] += s.weight[m] * f;
+    }
+}
+
+void spreadDrag(const Grid& g, const std::vector<Vec3>& position,
+                const std::vector<double>& coefficient, const std::vector<Vec3>& velocity,
+                std::vector<double>& dragCoefficient, std::vector<Vec3>& dragSource,
+                const std::vector<double>* liquid) {
+    if (dragCoefficient.size() != g.cells()) dragCoefficient.assign(g.cells(), 0.0);
+    if (dragSource.size() != g.cells()) dragSource.assign(g.cells(), Vec3{});
+    const double invV = 1.0 / g.cellVolume();
+    for (std::size_t i = 0; i < position.size(); ++i) {
+        if (coefficient[i] == 0.0) continue;
+        const TrilinearStencil s = reactionStencil(g, position[i], liquid);
+        const double k = invV * coefficient[i];
+        for (int m = 0; m < 8; ++m) {
+            dragCoefficient[s.cell[m]] += s.weight[m] * k;
+            dragSource[s.cell[m]] += (s.weight[m] * k) * velocity[i];
+        }
     }
 }
 

@@ -31,6 +31,14 @@ inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, con
 void spreadReaction(const Grid& g, const std::vector<Vec3>& position,
                     const std::vector<Vec3>& force, std::vector<Vec3>& forceDensity,
                     const std::vector<double>* liquid = nullptr);
+// The drag's reaction on the fluid as a linear drag f = b − K u (FluidSolver::dragCoefficient),
+// spread with the same weights: K += w γ/V, b += w γ v/V for particles at `position` with drag
+// coefficients γ = 6πηr and velocities v. For the fluid at the particles' velocities f = 0;
+// otherwise f sums to minus the particles' drag at the fluid velocity the fluid solves for.
+void spreadDrag(const Grid& g, const std::vector<Vec3>& position,
+                const std::vector<double>& coefficient, const std::vector<Vec3>& velocity,
+                std::vector<double>& dragCoefficient, std::vector<Vec3>& dragSource,
+                const std::vector<double>* liquid = nullptr);
 // The same for every particle's coupling force (particles.external).
 inline void spreadReaction(const Grid& g, const Particles& p, std::vector<Vec3>& forceDensity,
                            const std::vector<double>* liquid = nullptr) {

@@ -32,8 +32,15 @@ SurfaceMode modeOf(const Surface& s) {
     return SurfaceMode::Analytic;
 }
 
-template <class S> void ParticleSurfaceCoupling::applyWith(const S& surface, Particles& p) const {
+template <class S>
+void ParticleSurfaceCoupling::applyWith(const S& surface, Particles& p, DragSplit* split) const {
     const std::size_t n = p.size();
+    if (split) {
+        split->coefficient.resize(n);
+        split->explicitPart.resize(n);
+    }
+    double* gamma = split ? split->coefficient.data() : nullptr;
+    Vec3* rest = split ? split->explicitPart.data() : nullptr;
     const Vec3* x = p.position.data();
     const Vec3* v = p.velocity.data();
     const double* rad = p.radius.data();
@@ -47,6 +54,7 @@ template <class S> void ParticleSurfaceCoupling::applyWith(const S& surface, Par
         const SurfaceSample s = surface.sample(x[i], r, c.drag);
         if (!s.surface && !c.drag) { // most particles of a drop: nothing acts on them
             f[i] = Vec3{};
+            if (gamma) gamma[i] = 0.0, rest[i] = Vec3{};
             continue;
         }
         double along = 0.0; // force along the normal
@@ -55,18 +63,20 @@ template <class S> void ParticleSurfaceCoupling::applyWith(const S& surface, Par
             if (c.pressure) along += pressureForce(s.h, r, c.law.surfaceTension, s.curvature);
         }
         Vec3 fi = along * s.normal;
+        if (gamma) gamma[i] = 0.0, rest[i] = fi;
         if (c.drag) {
             const double eta =
                 blendedViscosity(c.liquidViscosity, c.gasViscosity, s.liquidFraction);
             const Vec3 uf = u ? interpolateVector(velocityGrid_, *u, x[i]) : c.fluidVelocity;
             fi += stokesDrag(eta, r, uf, v[i]);
+            if (gamma) gamma[i] = stokesDragCoefficient(eta, r);
         }
         f[i] = fi;
     }
 }
 
-void ParticleSurfaceCoupling::apply(Particles& p) const {
-    std::visit([&](const auto& s) { applyWith(s, p); }, surface_);
+void ParticleSurfaceCoupling::apply(Particles& p, DragSplit* split) const {
+    std::visit([&](const auto& s) { applyWith(s, p, split); }, surface_);
 }
 
 SurfaceSample ParticleSurfaceCoupling::sample(const Vec3& x, double r) const {

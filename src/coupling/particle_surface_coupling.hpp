@@ -37,12 +37,21 @@ struct CouplingParams {
     bool pressure = false;
 };
 
+// The drag of apply() taken apart per particle, for a fluid that takes its reaction
+// semi-implicitly: drag = coefficient (u_f − v_p), coefficient = 6πηr (kg/s); explicitPart
+// is the rest of the force (capillary and pressure force).
+struct DragSplit {
+    std::vector<double> coefficient;
+    std::vector<Vec3> explicitPart;
+};
+
 class ParticleSurfaceCoupling {
   public:
     ParticleSurfaceCoupling(CouplingParams params, Surface surface)
         : params_(params), surface_(std::move(surface)) {}
 
-    void apply(Particles& p) const;
+    // With split (resized to the particles), the drag's parts as well.
+    void apply(Particles& p, DragSplit* split = nullptr) const;
     // The same answer apply() uses, for one point (diagnostics and tests).
     SurfaceSample sample(const Vec3& x, double r) const;
 
@@ -56,7 +65,7 @@ class ParticleSurfaceCoupling {
     const CouplingParams& params() const { return params_; }
 
   private:
-    template <class S> void applyWith(const S& surface, Particles& p) const;
+    template <class S> void applyWith(const S& surface, Particles& p, DragSplit* split) const;
 
     CouplingParams params_;
     Surface surface_;

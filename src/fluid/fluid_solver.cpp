@@ -148,6 +148,7 @@ static void forFaces(const FaceComponent& f, int c, bool periodic, F&& fn) {
 void FluidSolver::momentumPredictor(double dt) {
     const double dx = grid_.dx, rdx = 1.0 / dx, rdx2 = rdx * rdx;
     const bool viscous = props_.liquidViscosity > 0 || props_.gasViscosity > 0;
+    const bool drag = dragK_.size() == alpha_.size() && dragB_.size() == alpha_.size();
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         FaceComponent& out = work_.c[c];
@@ -192,7 +193,13 @@ void FluidSolver::momentumPredictor(double dt) {
                     acc += (etaP * gP - etaM * gM) * rdx2 / rho;
                 }
             }
-            out(i, j, k) = u0 + dt * acc;
+            if (drag) {
+                const double K = 0.5 * (dragK_[cR] + dragK_[cL]);
+                const double b = 0.5 * (dragB_[cR][c] + dragB_[cL][c]);
+                out(i, j, k) = (u0 + dt * (acc + b / rho)) / (1 + dt * K / rho);
+            } else {
+                out(i, j, k) = u0 + dt * acc;
+            }
         });
     }
 }

@@ -6,7 +6,8 @@
 // on a uniform staggered (MAC) grid in a box with no-slip, free-slip or periodic sides.
 // One step (first order in time, Chorin projection):
 //   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
-//   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection;
+//   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection,
+//      and a linear drag b − K u* implicit where one is set;
 //   3. implicit viscosity (2η ∂_c u_c along its own axis at cell centres, η_e ∂_d u_c across at
 //      edges, η_e the mean of the 4 cells, which the explicit cross terms η_e ∂_c u_d share), one
 //      SPD Helmholtz solve per component (diagonally preconditioned CG): unconditionally stable
@@ -112,6 +113,13 @@ class FluidSolver {
     // Volume force density f_c (N/m³) added to the momentum equation at every step until
     // changed: the coupling spreads particle reactions with it. Cell-centred, averaged to faces.
     std::vector<Vec3>& volumeForce() { return force_; }
+    // A linear drag f = b − K u (the particles' drag reaction: K = Σ w 6πηr/V, b = K v̄),
+    // cell-centred and averaged to faces, taken implicitly in the momentum predictor,
+    // u* = (uⁿ + Δt(a + b/ρ))/(1 + Δt K/ρ): at 0.1 Pa·s a particle's drag would relax the
+    // liquid of its cell in ~1e-7 s, explicit it would need Δt below that. K in kg/(m³ s),
+    // b in N/m³; empty (the default): none.
+    std::vector<double>& dragCoefficient() { return dragK_; }
+    std::vector<Vec3>& dragSource() { return dragB_; }
 
     const FluidProperties& properties() const { return props_; }
     const FluidOptions& options() const { return opt_; }
@@ -163,6 +171,8 @@ class FluidSolver {
     std::vector<std::uint8_t> hasKappa_;
     CurvatureStats curvatureStats_;
     std::vector<Vec3> force_;
+    std::vector<double> dragK_;
+    std::vector<Vec3> dragB_;
     VofAdvection vof_;
     std::unique_ptr<StructSolver> pressureSolver_;
     std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;

@@ -19,4 +19,10 @@ head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_d
 "$granula" run "$out/b/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > "$out/rlog.txt"
 grep -q "restarted from" "$out/rlog.txt"
 diff <(tail -1 "$out/a/history.csv") <(tail -1 "$out/b/history.csv")
+# The same with drag on: its implicit reaction (coefficient and pull on the grid) is restored.
+drag=(--set drag.enabled=true)
+"$granula" run "$c" -o "$out/da" --threads 2 "${drag[@]}" --set simulation.end_time=1e-3 > /dev/null
+"$granula" run "$c" -o "$out/db" --threads 2 "${drag[@]}" --set simulation.end_time=5e-4 > /dev/null
+"$granula" run "$out/db/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > /dev/null
+diff <(tail -1 "$out/da/history.csv") <(tail -1 "$out/db/history.csv")
 echo "drying ok"
