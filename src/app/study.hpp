@@ -29,8 +29,8 @@ struct Study {
     std::filesystem::path file;
     std::filesystem::path baseCase;
     std::string title;
-    std::vector<std::string> keys;  // the varied keys (sorted by name)
-    std::vector<std::string> fixed; // keys set alike in every run ([fixed] and --set)
+    std::vector<std::string> keys;           // the varied keys (sorted by name)
+    std::vector<std::string> fixed;          // keys set alike in every run ([fixed] and --set)
     std::vector<std::string> commandLineSet; // the --set key=value of the sweep command
     std::vector<StudyRun> runs;
     bool hasPlot = false;

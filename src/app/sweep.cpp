@@ -220,8 +220,7 @@ void checkCommandLineSet(const Study& st, const std::filesystem::path& dir) {
         if (before != now)
             throw CaseError("--set", fmt::format("{} was swept with --set {}; this sweep has {}: "
                                                  "give another -o",
-                                                 dir.string(),
-                                                 before.empty() ? "(none)" : before,
+                                                 dir.string(), before.empty() ? "(none)" : before,
                                                  now.empty() ? "(none)" : now));
         return;
     }

@@ -7,7 +7,6 @@ bool isZero(const Vec3& f) {
     return f.x == 0.0 && f.y == 0.0 && f.z == 0.0;
 }
 
-
 // The trilinear stencil of x, its weights times α and renormalised where `liquid` is given
 // and the eight cells hold any.
 TrilinearStencil reactionStencil(const Grid& g, const Vec3& x, const std::vector<double>* liquid) {
