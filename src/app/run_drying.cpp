@@ -82,7 +82,16 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "max_fluid_speed",
                                               "coupling_force_x",
                                               "coupling_force_y",
-                                              "coupling_force_z"};
+                                              "coupling_force_z",
+                                              "liquid_centre_x",
+                                              "liquid_centre_y",
+                                              "liquid_centre_z",
+                                              "particle_centre_x",
+                                              "particle_centre_y",
+                                              "particle_centre_z",
+                                              "momentum_x",
+                                              "momentum_y",
+                                              "momentum_z"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     if (o.restart) {
@@ -136,10 +145,37 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     auto record = [&](bool snapshot) {
         const auto& d = dem.diagnostics();
         const Vec3 fc = run.lastCouplingForce();
-        history.row({fluid.time(), run.liquidLeft(), fluid.liquidVolume(),
-                     run.meanDistanceToCentre(), dem.kineticEnergy(), double(d.contacts),
-                     n ? 2.0 * d.contacts / double(n) : 0.0, d.maxOverlapOverRadius, last.dt,
-                     double(last.substeps), fluid.maxSpeed(), fc.x, fc.y, fc.z});
+        // Where the drop and its particles are, and the momentum of both together: a drop
+        // with no outside force should stay put (docs/VALIDATION.md, "Coupled drying").
+        const Particles& p = dem.particles();
+        Vec3 pc, pm;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            pc += p.position[i], pm += p.mass[i] * p.velocity[i];
+        if (p.size()) pc = pc * (1.0 / double(p.size()));
+        const Vec3 lc = fluid.liquidCentre(), m = fluid.momentum() + pm;
+        history.row({fluid.time(),
+                     run.liquidLeft(),
+                     fluid.liquidVolume(),
+                     run.meanDistanceToCentre(),
+                     dem.kineticEnergy(),
+                     double(d.contacts),
+                     n ? 2.0 * d.contacts / double(n) : 0.0,
+                     d.maxOverlapOverRadius,
+                     last.dt,
+                     double(last.substeps),
+                     fluid.maxSpeed(),
+                     fc.x,
+                     fc.y,
+                     fc.z,
+                     lc.x,
+                     lc.y,
+                     lc.z,
+                     pc.x,
+                     pc.y,
+                     pc.z,
+                     m.x,
+                     m.y,
+                     m.z});
         if (snapshot && vtk) {
             snaps.write(dem, d);
             const std::string name = fmt::format("vtk/fluid_{:05d}.vti", fluidSnapshots++);

@@ -551,6 +551,28 @@ double FluidSolver::liquidVolume() const {
     return s * grid_.cellVolume();
 }
 
+Vec3 FluidSolver::momentum() const {
+    Vec3 m;
+    for (int c = 0; c < 3; ++c)
+        forFaces<false>(u_.c[c], c, periodic_[c], [&](int i, int j, int k) {
+            m[c] += faceDensity(c, i, j, k) * u_.c[c](i, j, k);
+        });
+    return m * grid_.cellVolume();
+}
+
+Vec3 FluidSolver::liquidCentre() const {
+    Vec3 s;
+    double v = 0;
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                const double a = alpha_[grid_.index(i, j, k)];
+                s += a * grid_.cellCentre(i, j, k);
+                v += a;
+            }
+    return v > 0 ? s * (1.0 / v) : s;
+}
+
 double FluidSolver::kineticEnergy() const {
     double e = 0;
     for (int c = 0; c < 3; ++c) {

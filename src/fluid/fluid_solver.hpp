@@ -134,6 +134,8 @@ class FluidSolver {
     // Diagnostics.
     double liquidVolume() const;   // m³
     double kineticEnergy() const;  // J, Σ ½ ρ_f u_f² over faces
+    Vec3 momentum() const;         // kg m/s, Σ ρ_f u_f ΔV over the active faces
+    Vec3 liquidCentre() const;     // m, the centroid of α
     double maxSpeed() const;       // m/s, max over faces of |u_c|
     double interfaceArea() const;  // m², Σ of the PLIC polygon areas
     double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
