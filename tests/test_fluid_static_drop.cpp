@@ -248,3 +248,36 @@ TEST(FluidDrag, ImplicitLinearDragRelaxesWithoutOvershoot) {
         EXPECT_NEAR(s.faceVelocity().c[1](2, 2, 2), 0.0, 1e-12 * norm(V));
     }
 }
+
+TEST(FluidMomentum, ConservativeAdvectionConservesMomentumAcrossTheInterface) {
+    // A drop off-centre in a shear flow u_x = A sin(2πy/L), fully periodic box, no surface
+    // tension: every force sums to zero over the box, so Σ ρ_f u_f must stay. The advective
+    // form (u·∇u per unit mass, while ρ_f jumps as the interface crosses faces) loses 0.4 % of
+    // the momentum in 100 steps; advected as ρu with the VoF's mass fluxes it keeps it to the
+    // solver tolerances.
+    Grid g;
+    g.nx = g.ny = g.nz = 24;
+    g.dx = 1e-3 / 24;
+    FluidProperties f;
+    f.liquidDensity = 1000, f.gasDensity = 1;
+    f.liquidViscosity = 1e-3, f.gasViscosity = 1e-5;
+    f.surfaceTension = 0;
+    double error[2] = {0, 0};
+    for (const bool conservative : {false, true}) {
+        FluidOptions o;
+        o.boundaries.fill(BoundaryKind::Periodic);
+        o.conservativeMomentum = conservative;
+        FluidSolver s(g, f, o);
+        s.setSphere({0.5e-3, 0.37e-3, 0.5e-3}, 0.25e-3);
+        FaceComponent& ux = s.faceVelocityMutable().c[0];
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < ux.n[0]; ++i)
+                    ux(i, j, k) = 0.05 * std::sin(2 * std::numbers::pi * (j + 0.5) / g.ny);
+        const double p0 = s.momentum().x;
+        for (int n = 0; n < 100; ++n) s.step(2e-5);
+        error[conservative] = std::abs(s.momentum().x - p0) / std::abs(p0);
+    }
+    EXPECT_GT(error[0], 1e-3);
+    EXPECT_LT(error[1], 1e-5);
+}

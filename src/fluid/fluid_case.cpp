@@ -67,6 +67,10 @@ void declareFluidKeys(Schema& s) {
         .range(1e-16, 1e-2)
         .defaultsTo(1e-6);
     s.boolean("solver.advect_momentum", "include u.grad(u)").defaultsTo(true);
+    s.boolean("solver.conservative_momentum",
+              "advect rho u with the VoF's mass fluxes (conserves momentum across the interface; "
+              "docs/VALIDATION.md)")
+        .defaultsTo(false);
 
     s.boolean("evaporation.enabled", "apply the evaporation sink of eq. 12").defaultsTo(false);
     s.real("evaporation.diffusion_coefficient", "m^2/s", "vapour diffusion coefficient D")
@@ -134,6 +138,7 @@ FluidOptions readFluidOptions(const Case& c) {
     o.pressureTolerance = c.real("solver.pressure_tolerance");
     o.viscousTolerance = c.real("solver.viscous_tolerance");
     o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
+    o.conservativeMomentum = c.boolean("solver.conservative_momentum");
     o.advectMomentum = c.boolean("solver.advect_momentum");
     return o;
 }

@@ -116,8 +116,20 @@ StepReport FluidSolver::step(double dt) {
     StepReport r;
     if (!(dt > 0) || !std::isfinite(dt)) throw SimulationError("fluid time step must be positive");
     u_.fillGhosts(opt_.boundaries);
+    massFluxes_ = opt_.advectInterface && opt_.advectMomentum && opt_.conservativeMomentum;
+    if (massFluxes_) {
+        // Densities of the α the advection starts from (after any outside change, e.g. the
+        // evaporation sink: the liquid it took leaves with its momentum).
+        rhoOld_.resize(alpha_.size());
+        for (std::size_t c = 0; c < alpha_.size(); ++c) {
+            const double a = std::clamp(alpha_[c], 0.0, 1.0);
+            rhoOld_[c] = props_.liquidDensity * a + props_.gasDensity * (1 - a);
+        }
+        if (liquidFlux_.c[0].data.size() != u_.c[0].data.size()) liquidFlux_ = u_;
+    }
     if (opt_.advectInterface) {
-        r.vof = vof_.advance(grid_, opt_.boundaries, u_, dt, steps_, alpha_);
+        r.vof = vof_.advance(grid_, opt_.boundaries, u_, dt, steps_, alpha_,
+                             massFluxes_ ? &liquidFlux_ : nullptr);
         updateMaterial();
     }
     r.curvature = curvatureStats_;
@@ -160,6 +172,8 @@ void FluidSolver::momentumPredictor(double dt) {
             const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
             acc += 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
             const double u0 = uc(i, j, k);
+            double uAdvected = u0;
+            if (massFluxes_) uAdvected = conservativeAdvection(c, i, j, k, dt);
             for (int d = 0; d < 3; ++d) {
                 const int* ed = unitOffset[d];
                 double a;
@@ -171,7 +185,7 @@ void FluidSolver::momentumPredictor(double dt) {
                                 ud(i + ed[0], j + ed[1], k + ed[2]) +
                                 ud(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2]));
                 }
-                if (opt_.advectMomentum) {
+                if (opt_.advectMomentum && !massFluxes_) {
                     const double up = uc(i + ed[0], j + ed[1], k + ed[2]);
                     const double dn = uc(i - ed[0], j - ed[1], k - ed[2]);
                     acc -= a > 0 ? a * (u0 - dn) * rdx : a * (up - u0) * rdx;
@@ -196,12 +210,61 @@ void FluidSolver::momentumPredictor(double dt) {
             if (drag) {
                 const double K = 0.5 * (dragK_[cR] + dragK_[cL]);
                 const double b = 0.5 * (dragB_[cR][c] + dragB_[cL][c]);
-                out(i, j, k) = (u0 + dt * (acc + b / rho)) / (1 + dt * K / rho);
+                out(i, j, k) = (uAdvected + dt * (acc + b / rho)) / (1 + dt * K / rho);
             } else {
-                out(i, j, k) = u0 + dt * acc;
+                out(i, j, k) = uAdvected + dt * acc;
             }
         });
     }
+}
+
+double FluidSolver::conservativeAdvection(int c, int i, int j, int k, double dt) const {
+    const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
+    const double rhoL = props_.liquidDensity, rhoG = props_.gasDensity, cfl = dt / grid_.dx;
+    const int* ec = unitOffset[c];
+    const FaceComponent& uc = u_.c[c];
+    // Mass (density × cell volumes) through face F of the d-faces; F may be one below 0 on a
+    // periodic axis, where face −1 is face n − 1.
+    auto mass = [&](int d, int F[3]) {
+        if (F[d] < 0) F[d] += n[d];
+        const double liquid = liquidFlux_.c[d](F[0], F[1], F[2]);
+        const double volume = u_.c[d](F[0], F[1], F[2]) * cfl;
+        return rhoL * liquid + rhoG * (volume - liquid);
+    };
+    // The control volume of face I spans cells L = I − e_c and R = I.
+    const int I[3] = {i, j, k};
+    int L[3] = {i - ec[0], j - ec[1], k - ec[2]};
+    if (L[c] < 0) L[c] += n[c]; // periodic
+    const double u0 = uc(i, j, k);
+    double flux = 0, massOut = 0;
+    {
+        int lo[3] = {I[0] - ec[0], I[1] - ec[1], I[2] - ec[2]}, mid[3] = {I[0], I[1], I[2]};
+        int mid2[3] = {I[0], I[1], I[2]}, hi[3] = {I[0] + ec[0], I[1] + ec[1], I[2] + ec[2]};
+        const double mM = 0.5 * (mass(c, lo) + mass(c, mid));  // through L's centre
+        const double mP = 0.5 * (mass(c, mid2) + mass(c, hi)); // through R's centre
+        const double upP = mP > 0 ? u0 : uc(i + ec[0], j + ec[1], k + ec[2]);
+        const double upM = mM > 0 ? uc(i - ec[0], j - ec[1], k - ec[2]) : u0;
+        flux += mP * upP - mM * upM;
+        massOut += mP - mM;
+    }
+    for (int d = 0; d < 3; ++d) {
+        if (d == c) continue;
+        const int* ed = unitOffset[d];
+        int lM[3] = {L[0], L[1], L[2]}, rM[3] = {I[0], I[1], I[2]};
+        int lP[3] = {L[0] + ed[0], L[1] + ed[1], L[2] + ed[2]};
+        int rP[3] = {I[0] + ed[0], I[1] + ed[1], I[2] + ed[2]};
+        const double mM = 0.5 * (mass(d, lM) + mass(d, rM));
+        const double mP = 0.5 * (mass(d, lP) + mass(d, rP));
+        const double upP = mP > 0 ? u0 : uc(i + ed[0], j + ed[1], k + ed[2]);
+        const double upM = mM > 0 ? uc(i - ed[0], j - ed[1], k - ed[2]) : u0;
+        flux += mP * upP - mM * upM;
+        massOut += mP - mM;
+    }
+    const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+    const double rhoBefore = 0.5 * (rhoOld_[cR] + rhoOld_[cL]);
+    // rhoBefore − massOut is the new face density (to round-off, the projection's residual
+    // and what the VoF clips).
+    return (rhoBefore * u0 - flux) / (rhoBefore - massOut);
 }
 
 void FluidSolver::implicitViscosity(double dt, StepReport& r) {

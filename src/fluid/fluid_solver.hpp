@@ -7,7 +7,11 @@
 // One step (first order in time, Chorin projection):
 //   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
 //   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection,
-//      and a linear drag b − K u* implicit where one is set;
+//      and a linear drag b − K u* implicit where one is set. Option conservativeMomentum:
+//      ρ̃ u = ρⁿ_f uⁿ − Σ m u_upwind over the six faces of the face's control volume, with the
+//      masses m that cross them averaged from the VoF's liquid fluxes of the two cells, so that
+//      ρ̃ = ρⁿ_f − Σ m equals the new face density: the momentum the interface carries across a
+//      face goes with it (a first-order, mass-consistent transport);
 //   3. implicit viscosity (2η ∂_c u_c along its own axis at cell centres, η_e ∂_d u_c across at
 //      edges, η_e the mean of the 4 cells, which the explicit cross terms η_e ∂_c u_d share), one
 //      SPD Helmholtz solve per component (diagonally preconditioned CG): unconditionally stable
@@ -52,6 +56,10 @@ struct FluidOptions {
     // Remove the net force of the discrete surface tension (see project()).
     bool conserveSurfaceMomentum = true;
     bool advectMomentum = true;
+    // Momentum advected in conservative form, ρu with the mass fluxes of the VoF advection
+    // (see step 2 above); false (the validated default, for now): u·∇u per unit mass, which
+    // does not conserve momentum where the interface crosses a face (docs/VALIDATION.md).
+    bool conservativeMomentum = false;
     // Viscosity fully implicit (all of ∇·(η(∇u + ∇uᵀ)), the three components coupled, one CG
     // solve); false (the validated default): the cross terms ∂_d(η ∂_c u_d) explicit and one
     // solve per component.
@@ -143,6 +151,8 @@ class FluidSolver {
   private:
     void updateMaterial();
     void momentumPredictor(double dt);
+    // ρ̃u/ρ̃ of face (c, i, j, k) after the conservative advection (step 2).
+    double conservativeAdvection(int c, int i, int j, int k, double dt) const;
     void implicitViscosity(double dt, StepReport& r);
     void coupledImplicitViscosity(double dt, StepReport& r);
     // [∇·(η(∇v + ∇vᵀ))]_c at face (c, i, j, k) of a ghost-filled v, N/m³ per m/s.
@@ -167,6 +177,9 @@ class FluidSolver {
     FluidOptions opt_;
     std::array<bool, 3> periodic_{};
     FaceVelocity u_, work_;
+    FaceVelocity liquidFlux_;    // the VoF's liquid volume through each face in the step
+    std::vector<double> rhoOld_; // cell densities before the advection
+    bool massFluxes_ = false;    // this step's liquidFlux_ and rhoOld_ are set
     FaceVelocity cgR_, cgZ_, cgP_, cgQ_, cgDiag_;         // coupled viscous CG vectors
     std::array<std::vector<std::size_t>, 3> activeFaces_; // data indices of the active faces
     std::vector<double> alpha_, rho_, eta_, p_, kappa_;

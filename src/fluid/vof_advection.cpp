@@ -32,7 +32,7 @@ double slabFlux(const Grid& g, const std::vector<double>& alpha,
 
 VofAdvectionStats VofAdvection::advance(const Grid& g, const BoxBoundaries& bc,
                                         const FaceVelocity& u, double dt, long stepIndex,
-                                        std::vector<double>& alpha) {
+                                        std::vector<double>& alpha, FaceVelocity* liquidFlux) {
     VofAdvectionStats st;
     const int n[3] = {g.nx, g.ny, g.nz};
     centre_.resize(g.cells());
@@ -81,6 +81,12 @@ VofAdvectionStats VofAdvection::advance(const Grid& g, const BoxBoundaries& bc,
                         I[d] = 0;
                         flux_[fidx(i, j, k)] = flux_[fidx(I[0], I[1], I[2])];
                     }
+        }
+        if (liquidFlux) {
+            FaceComponent& lf = liquidFlux->c[d];
+            for (int k = 0; k < nf[2]; ++k)
+                for (int j = 0; j < nf[1]; ++j)
+                    for (int i = 0; i < nf[0]; ++i) lf(i, j, k) = flux_[fidx(i, j, k)];
         }
         double clipped = 0;
 #pragma omp parallel for collapse(2) reduction(+ : clipped) schedule(static) if (big)

@@ -22,9 +22,12 @@ struct VofAdvectionStats {
 
 class VofAdvection {
   public:
-    // stepIndex rotates the order of the sweeps (x y z, y z x, z x y).
+    // stepIndex rotates the order of the sweeps (x y z, y z x, z x y). With liquidFlux (shaped
+    // like u), the signed liquid volume through every face over the step, in cell volumes
+    // (the momentum transport takes its mass fluxes from it).
     VofAdvectionStats advance(const Grid& g, const BoxBoundaries& bc, const FaceVelocity& u,
-                              double dt, long stepIndex, std::vector<double>& alpha);
+                              double dt, long stepIndex, std::vector<double>& alpha,
+                              FaceVelocity* liquidFlux = nullptr);
 
   private:
     std::vector<double> flux_;
