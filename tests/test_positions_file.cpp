@@ -46,6 +46,13 @@ std::filesystem::path tempDir() {
     return d;
 }
 
+// The files these tests write go when the test program ends.
+struct RemoveTempDir : ::testing::Environment {
+    void TearDown() override { std::filesystem::remove_all(tempDir()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveTempDir =
+    ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
+
 std::filesystem::path writeFile(const std::string& name, const std::string& text) {
     const auto p = tempDir() / name;
     std::ofstream(p) << text;
