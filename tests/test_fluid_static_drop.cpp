@@ -139,6 +139,21 @@ Vec3 periodicMomentum(const FluidSolver& s) {
             }
     return m * g.cellVolume();
 }
+
+// The 1 mm box of 24³ cells, periodic on every side, and a liquid 1000 times the gas.
+Grid box24() {
+    Grid g;
+    g.nx = g.ny = g.nz = 24;
+    g.dx = 1e-3 / 24;
+    return g;
+}
+FluidProperties liquidAndGas(double liquidViscosity, double gasViscosity, double sigma) {
+    FluidProperties f;
+    f.liquidDensity = 1000, f.gasDensity = 1;
+    f.liquidViscosity = liquidViscosity, f.gasViscosity = gasViscosity;
+    f.surfaceTension = sigma;
+    return f;
+}
 } // namespace
 
 TEST(FluidSurfaceTension, ConservesMomentumOnAnAsymmetricDrop) {
@@ -147,13 +162,8 @@ TEST(FluidSurfaceTension, ConservesMomentumOnAnAsymmetricDrop) {
     // leaves the momentum zero. The discrete curvature varies over the surface and its CSF sum
     // does not vanish by itself; with the net force removed the momentum is round-off
     // (1e-9 of the momentum the surface force moves), without it far from zero.
-    Grid g;
-    g.nx = g.ny = g.nz = 24;
-    g.dx = 1e-3 / 24;
-    FluidProperties f;
-    f.liquidDensity = 1000, f.gasDensity = 1;
-    f.liquidViscosity = f.gasViscosity = 0;
-    f.surfaceTension = 0.07;
+    const Grid g = box24();
+    const FluidProperties f = liquidAndGas(0, 0, 0.07);
     double netWith = 0, netWithout = 0, scale = 0;
     for (const bool conserve : {true, false}) {
         FluidOptions o;
@@ -254,14 +264,10 @@ TEST(FluidMomentum, ConservativeAdvectionConservesMomentumAcrossTheInterface) {
     // tension: every force sums to zero over the box, so Σ ρ_f u_f must stay. The advective
     // form (u·∇u per unit mass, while ρ_f jumps as the interface crosses faces) loses 0.4 % of
     // the momentum in 100 steps; advected as ρu with the VoF's mass fluxes it keeps it to the
-    // solver tolerances.
-    Grid g;
-    g.nx = g.ny = g.nz = 24;
-    g.dx = 1e-3 / 24;
-    FluidProperties f;
-    f.liquidDensity = 1000, f.gasDensity = 1;
-    f.liquidViscosity = 1e-3, f.gasViscosity = 1e-5;
-    f.surfaceTension = 0;
+    // solver tolerances. The momentum is summed here, apart from the solver's own sum
+    // (FluidSolver::momentum, the drying run's diagnostic), which must agree with it.
+    const Grid g = box24();
+    const FluidProperties f = liquidAndGas(1e-3, 1e-5, 0);
     double error[2] = {0, 0};
     for (const bool conservative : {false, true}) {
         FluidOptions o;
@@ -274,9 +280,11 @@ TEST(FluidMomentum, ConservativeAdvectionConservesMomentumAcrossTheInterface) {
             for (int j = 0; j < g.ny; ++j)
                 for (int i = 0; i < ux.n[0]; ++i)
                     ux(i, j, k) = 0.05 * std::sin(2 * std::numbers::pi * (j + 0.5) / g.ny);
-        const double p0 = s.momentum().x;
+        const double p0 = periodicMomentum(s).x;
         for (int n = 0; n < 100; ++n) s.step(2e-5);
-        error[conservative] = std::abs(s.momentum().x - p0) / std::abs(p0);
+        const Vec3 p = periodicMomentum(s);
+        EXPECT_NEAR(norm(s.momentum() - p), 0.0, 1e-12 * std::abs(p0));
+        error[conservative] = std::abs(p.x - p0) / std::abs(p0);
     }
     EXPECT_GT(error[0], 1e-3);
     EXPECT_LT(error[1], 1e-5);

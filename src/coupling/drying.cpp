@@ -129,15 +129,15 @@ DryingStepReport DryingRun::step(double maxDt) {
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
     spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
     if (coupling_.params().drag) {
-        // Mean coefficient γ̄ and mean pull γ̄ v̄ over the sub-steps.
+        // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls
+        // towards, v̄ = Σγv / Σγ.
         std::vector<double>& K = fluid_->dragCoefficient();
         std::vector<Vec3>& b = fluid_->dragSource();
         K.assign(fluid_->grid().cells(), 0.0);
         b.assign(fluid_->grid().cells(), Vec3{});
         for (std::size_t i = 0; i < dragSum_.size(); ++i) {
+            if (dragSum_[i] > 0) dragVelocitySum_[i] *= 1.0 / dragSum_[i];
             dragSum_[i] *= w;
-            dragVelocitySum_[i] *= w;
-            if (dragSum_[i] > 0) dragVelocitySum_[i] *= 1.0 / dragSum_[i]; // v̄
         }
         spreadDrag(fluid_->grid(), dem_->particles().position, dragSum_, dragVelocitySum_, K, b,
                    liquid);

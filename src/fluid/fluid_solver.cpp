@@ -71,11 +71,16 @@ void FluidSolver::interfaceChanged() {
     updateMaterial();
 }
 
+double FluidSolver::densityOf(double alpha) const {
+    const double a = std::clamp(alpha, 0.0, 1.0);
+    return props_.liquidDensity * a + props_.gasDensity * (1 - a);
+}
+
 void FluidSolver::updateMaterial() {
     const FluidProperties& m = props_;
     for (std::size_t c = 0; c < alpha_.size(); ++c) {
         const double a = std::clamp(alpha_[c], 0.0, 1.0);
-        rho_[c] = m.liquidDensity * a + m.gasDensity * (1 - a);
+        rho_[c] = densityOf(a);
         eta_[c] = m.liquidViscosity * a + m.gasViscosity * (1 - a);
     }
     curvatureStats_ = computeCurvature(grid_, alpha_, periodic_, kappa_, hasKappa_);
@@ -121,10 +126,7 @@ StepReport FluidSolver::step(double dt) {
         // Densities of the α the advection starts from (after any outside change, e.g. the
         // evaporation sink: the liquid it took leaves with its momentum).
         rhoOld_.resize(alpha_.size());
-        for (std::size_t c = 0; c < alpha_.size(); ++c) {
-            const double a = std::clamp(alpha_[c], 0.0, 1.0);
-            rhoOld_[c] = props_.liquidDensity * a + props_.gasDensity * (1 - a);
-        }
+        for (std::size_t c = 0; c < alpha_.size(); ++c) rhoOld_[c] = densityOf(alpha_[c]);
         if (liquidFlux_.c[0].data.size() != u_.c[0].data.size()) liquidFlux_ = u_;
     }
     if (opt_.advectInterface) {
@@ -172,20 +174,17 @@ void FluidSolver::momentumPredictor(double dt) {
             const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
             acc += 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
             const double u0 = uc(i, j, k);
-            double uAdvected = u0;
-            if (massFluxes_) uAdvected = conservativeAdvection(c, i, j, k, dt);
+            const double uAdvected = massFluxes_ ? conservativeAdvection(c, i, j, k, dt) : u0;
             for (int d = 0; d < 3; ++d) {
                 const int* ed = unitOffset[d];
-                double a;
-                if (d == c)
-                    a = u0;
-                else {
-                    const FaceComponent& ud = u_.c[d];
-                    a = 0.25 * (ud(i, j, k) + ud(i - ec[0], j - ec[1], k - ec[2]) +
-                                ud(i + ed[0], j + ed[1], k + ed[2]) +
-                                ud(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2]));
-                }
                 if (opt_.advectMomentum && !massFluxes_) {
+                    const FaceComponent& ud = u_.c[d];
+                    const double a =
+                        d == c
+                            ? u0
+                            : 0.25 * (ud(i, j, k) + ud(i - ec[0], j - ec[1], k - ec[2]) +
+                                      ud(i + ed[0], j + ed[1], k + ed[2]) +
+                                      ud(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2]));
                     const double up = uc(i + ed[0], j + ed[1], k + ed[2]);
                     const double dn = uc(i - ed[0], j - ed[1], k - ed[2]);
                     acc -= a > 0 ? a * (u0 - dn) * rdx : a * (up - u0) * rdx;
@@ -223,38 +222,33 @@ double FluidSolver::conservativeAdvection(int c, int i, int j, int k, double dt)
     const double rhoL = props_.liquidDensity, rhoG = props_.gasDensity, cfl = dt / grid_.dx;
     const int* ec = unitOffset[c];
     const FaceComponent& uc = u_.c[c];
-    // Mass (density × cell volumes) through face F of the d-faces; F may be one below 0 on a
-    // periodic axis, where face −1 is face n − 1.
-    auto mass = [&](int d, int F[3]) {
+    // Mass (density × cell volumes) through the d-face F = (f0, f1, f2); on a periodic axis
+    // face −1 is face n − 1.
+    auto mass = [&](int d, int f0, int f1, int f2) {
+        int F[3] = {f0, f1, f2};
         if (F[d] < 0) F[d] += n[d];
         const double liquid = liquidFlux_.c[d](F[0], F[1], F[2]);
         const double volume = u_.c[d](F[0], F[1], F[2]) * cfl;
         return rhoL * liquid + rhoG * (volume - liquid);
     };
-    // The control volume of face I spans cells L = I − e_c and R = I.
-    const int I[3] = {i, j, k};
-    int L[3] = {i - ec[0], j - ec[1], k - ec[2]};
-    if (L[c] < 0) L[c] += n[c]; // periodic
+    // The control volume of face (i, j, k) spans cells L = (i, j, k) − e_c and R = (i, j, k);
+    // through each of its six sides passes the mean of the masses through the two cells'
+    // faces there, carried with the upwind face velocity.
     const double u0 = uc(i, j, k);
     double flux = 0, massOut = 0;
-    {
-        int lo[3] = {I[0] - ec[0], I[1] - ec[1], I[2] - ec[2]}, mid[3] = {I[0], I[1], I[2]};
-        int mid2[3] = {I[0], I[1], I[2]}, hi[3] = {I[0] + ec[0], I[1] + ec[1], I[2] + ec[2]};
-        const double mM = 0.5 * (mass(c, lo) + mass(c, mid));  // through L's centre
-        const double mP = 0.5 * (mass(c, mid2) + mass(c, hi)); // through R's centre
-        const double upP = mP > 0 ? u0 : uc(i + ec[0], j + ec[1], k + ec[2]);
-        const double upM = mM > 0 ? uc(i - ec[0], j - ec[1], k - ec[2]) : u0;
-        flux += mP * upP - mM * upM;
-        massOut += mP - mM;
-    }
     for (int d = 0; d < 3; ++d) {
-        if (d == c) continue;
         const int* ed = unitOffset[d];
-        int lM[3] = {L[0], L[1], L[2]}, rM[3] = {I[0], I[1], I[2]};
-        int lP[3] = {L[0] + ed[0], L[1] + ed[1], L[2] + ed[2]};
-        int rP[3] = {I[0] + ed[0], I[1] + ed[1], I[2] + ed[2]};
-        const double mM = 0.5 * (mass(d, lM) + mass(d, rM));
-        const double mP = 0.5 * (mass(d, lP) + mass(d, rP));
+        double mM, mP;
+        if (d == c) { // sides at the centres of L and R
+            mM = 0.5 * (mass(c, i - ec[0], j - ec[1], k - ec[2]) + mass(c, i, j, k));
+            mP = 0.5 * (mass(c, i, j, k) + mass(c, i + ec[0], j + ec[1], k + ec[2]));
+        } else { // sides on the d-faces of L and R
+            int L[3] = {i - ec[0], j - ec[1], k - ec[2]};
+            if (L[c] < 0) L[c] += n[c]; // periodic
+            mM = 0.5 * (mass(d, L[0], L[1], L[2]) + mass(d, i, j, k));
+            mP = 0.5 * (mass(d, L[0] + ed[0], L[1] + ed[1], L[2] + ed[2]) +
+                        mass(d, i + ed[0], j + ed[1], k + ed[2]));
+        }
         const double upP = mP > 0 ? u0 : uc(i + ed[0], j + ed[1], k + ed[2]);
         const double upM = mM > 0 ? uc(i - ed[0], j - ed[1], k - ed[2]) : u0;
         flux += mP * upP - mM * upM;

@@ -149,6 +149,7 @@ class FluidSolver {
     double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
 
   private:
+    double densityOf(double alpha) const; // ρ_l α + ρ_g (1 − α), α clamped to [0, 1]
     void updateMaterial();
     void momentumPredictor(double dt);
     // ρ̃u/ρ̃ of face (c, i, j, k) after the conservative advection (step 2).
