@@ -19,7 +19,8 @@ printed = [0.75 * math.pi * math.cos(math.radians(t)) for t in thetas]
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
 a.plot(thetas, exact, "k-", label="exact integral of eq. 18: (8/3) cos Θ")
 a.plot(thetas, printed, "r--", label="paper's printed eq. 20: (3/4) π cos Θ")
-styles = {"analytic": ("o", "C0", 6), "plic": ("+", "C2", 9), "alpha_gradient": ("s", "C1", 4)}
+styles = {"analytic": ("o", "C0", 6), "plic": ("+", "C2", 9), "alpha_gradient": ("s", "C1", 4),
+          "alpha_gradient_raw": ("x", "C3", 4)}
 shown = set()
 for i, label in enumerate(d["surface_mode"]):
     if d["outcome"][i] != "passed":
@@ -29,7 +30,8 @@ for i, label in enumerate(d["surface_mode"]):
     w = 0.5 * mass * (d["v_final"][i] ** 2 - d["v0"][i] ** 2) / unit
     a.plot(d["theta_deg"][i], w, m, color=c, ms=s, mfc="none" if mode == "alpha_gradient" else c,
            alpha=0.6 if mode == "alpha_gradient" else 1.0,
-           label=None if mode in shown else f"runs, {mode.replace('_', '-')}")
+           label=None if mode in shown else
+           f"runs, {mode.replace('_raw', ' (raw field)').replace('_', '-')}")
     shown.add(mode)
 a.set_xlabel("contact angle Θ (deg)")
 a.set_ylabel("passage work W / (π σ r²)")
@@ -55,6 +57,8 @@ for k, v0 in enumerate(sorted(set(d["v0"]))):
 b.plot([], [], "ko", label="analytic")
 b.plot([], [], "k+", ms=9, label="plic")
 b.plot([], [], "ks", mfc="none", ms=4, label="alpha-gradient")
+if "alpha_gradient_raw" in shown:
+    b.plot([], [], "kx", ms=4, label="alpha-gradient (raw field)")
 b.set_xlabel("contact angle Θ (deg)")
 b.set_ylabel("final speed (m/s)")
 b.set_title("(b) speed after the passage (lines: exact)")

@@ -10,6 +10,7 @@
 #include "coupling/grid_transfer.hpp"
 #include "coupling/interface_normal.hpp"
 #include "coupling/pressure_force.hpp"
+#include "fluid/shapes.hpp"
 #include "validation/capillary_scenarios.hpp"
 #include "validation/validation.hpp"
 
@@ -226,6 +227,7 @@ TEST(AlphaGradientSurface, ThePapersEstimatorOnAFaceAlignedInterfaceDoublesTheDi
     // changes by 1/dx: h_c = (alpha - 1/2)/|grad alpha| = 2 h, exactly, for |h| < dx/2.
     const FlatField f = flatField(0.0, 5 * kCapillaryGridSpacing);
     AlphaGradientSurface a;
+    a.smoothAlpha = false; // the raw field, as printed
     a.update(f.g, f.alpha);
     for (double s : {-0.45, -0.2, 0.0, 0.1, 0.3, 0.49}) {
         const Vec3 x = f.point + s * f.g.dx * f.n;
@@ -243,6 +245,68 @@ TEST(AlphaGradientSurface, ThePapersEstimatorOnAFaceAlignedInterfaceDoublesTheDi
         const double h = c.h(x);
         EXPECT_NEAR(a.sample(x, r).h, h / (1 - std::abs(h) / (2 * c.g.dx)), 1e-12 * r) << s;
     }
+}
+
+TEST(AlphaGradientSurface, ThreeCellAverageIsExactWithinHalfACellOfAnAlignedPlane) {
+    // The average of a plane's cut fractions is the ramp 1/2 + h/(3 dx) at every cell centre
+    // within 3 dx/2 of it, whatever the sub-cell offset, and the one-sided differences towards
+    // the plane are its slope: h_c = h to round-off for |h| <= dx/2 (= r, the force's reach).
+    // Central differences on the same average are not (they reach past the ramp's end).
+    for (double offset : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9}) {
+        const FlatField f = flatField(0.0, (5.0 + offset) * kCapillaryGridSpacing);
+        AlphaGradientSurface a;
+        a.update(f.g, f.alpha);
+        for (double s : {-0.5, -0.37, -0.2, 0.0, 0.13, 0.3, 0.5}) {
+            const Vec3 x = f.point + s * f.g.dx * f.n;
+            const auto q = a.sample(x, r);
+            ASSERT_TRUE(q.surface);
+            EXPECT_NEAR(q.h, f.h(x), 1e-12 * r) << offset << " " << s;
+            EXPECT_NEAR(q.normal.z, 1.0, 1e-14);
+            // The wet/dry rule reads the raw field: alpha's own interpolation.
+            EXPECT_NEAR(q.liquidFraction, interpolate(f.g, f.alpha, x), 1e-14);
+        }
+    }
+}
+
+TEST(AlphaGradientSurface, ThreeCellAverageTiltedAndOnADropStaysNearTheDistance) {
+    // A plane tilted by 30 deg: within dx/2 of it h_c is within 0.1 dx of the distance.
+    const FlatField f = flatField(30.0, 5.37 * kCapillaryGridSpacing);
+    AlphaGradientSurface a;
+    a.update(f.g, f.alpha);
+    double worst = 0.0;
+    for (double s = -0.5; s <= 0.5; s += 0.05) {
+        const Vec3 x = f.point + s * f.g.dx * f.n;
+        worst = std::max(worst, std::abs(a.sample(x, r).h - f.h(x)));
+    }
+    EXPECT_LT(worst, 0.1 * f.g.dx);
+    // A drop of 7.5 cells, the base case's: the averages (the cut fraction's and the three
+    // cells', variance dx^2/12 + 2 dx^2/3 per axis) move the 0.5 level inward by about
+    // 3 dx^2/(4R) = 0.1 dx (0.14 measured), and along any radius h_c is R - |x - c| less that
+    // shift, to within 0.075 dx (0.057 on the diagonal). The raw field's h_c is off by
+    // -0.4 dx ... +0.26 dx on the same radii.
+    Grid g;
+    g.nx = g.ny = g.nz = 24;
+    g.dx = kCapillaryGridSpacing;
+    const Vec3 c(12.1 * g.dx, 11.8 * g.dx, 12.3 * g.dx);
+    const double R = 7.5 * g.dx;
+    std::vector<double> alpha(g.cells());
+    fillSphere(g, c, R, alpha, 8);
+    a.update(g, alpha);
+    std::vector<double> errors;
+    for (Vec3 dir : {Vec3(1, 0, 0), Vec3(0, 0, -1), Vec3(1, 1, 1), Vec3(-1, 2, 0.5)}) {
+        dir = dir / norm(dir);
+        for (double s = -0.5; s <= 0.5; s += 0.1) {
+            const Vec3 x = c + (R - s * g.dx) * dir; // s > 0: inside, h = s dx
+            const auto q = a.sample(x, r);
+            ASSERT_TRUE(q.surface);
+            errors.push_back(q.h - s * g.dx);
+            EXPECT_GT(dot(q.normal, -1.0 * dir), 0.99) << s; // into the drop
+        }
+    }
+    double shift = 0.0;
+    for (double e : errors) shift += e / double(errors.size());
+    EXPECT_NEAR(shift, -0.75 * g.dx * g.dx / R, 0.05 * g.dx);
+    for (double e : errors) EXPECT_NEAR(e, shift, 0.075 * g.dx);
 }
 
 TEST(AlphaGradientSurface, NoSurfaceWhereAlphaIsUniform) {
@@ -453,6 +517,8 @@ TEST(CapillaryEnergy, ReducedPassagesMatchTheExactSpeedAndThe1DReference) {
     const SurfaceCase analytic = makeSurfaceCase(SurfaceMode::Analytic, {});
     const SurfaceCase plic = makeSurfaceCase(SurfaceMode::Plic, {"tilted30", 30.0, 0.37});
     const SurfaceCase face = makeSurfaceCase(SurfaceMode::AlphaGradient, {"aligned", 0.0, 0.0});
+    const SurfaceCase faceRaw =
+        makeSurfaceCase(SurfaceMode::AlphaGradient, {"aligned", 0.0, 0.0}, true);
     for (double deg : {0.0, 120.0, 180.0})
         for (double v0 : {2.0, 4.0}) {
             const auto law = CapillaryLawParams::from(sigma, rad(deg));
@@ -466,11 +532,15 @@ TEST(CapillaryEnergy, ReducedPassagesMatchTheExactSpeedAndThe1DReference) {
                 EXPECT_NEAR(run.finalSpeed / exact, 1.0, 5e-3) << s->label << deg << " " << v0;
                 EXPECT_EQ(run.passed, passes) << s->label << deg << " " << v0;
             }
-            // The paper's estimator on a face-aligned interface sees h_c = 2 h (test above),
-            // so the work is exactly halved: v = sqrt(v0^2 + W/m).
+            // alpha_gradient on a face-aligned interface: exact with the three-cell average;
+            // on the raw field it sees h_c = 2 h (test above), so the work is exactly halved:
+            // v = sqrt(v0^2 + W/m).
+            const auto smooth = runPassage(face, law, v0);
+            EXPECT_NEAR(smooth.finalSpeed / exact, 1.0, 5e-3) << deg << " " << v0;
+            EXPECT_EQ(smooth.passed, passes);
             bool halfPasses = false;
             const double half = passageFinalSpeed(v0, 0.5 * passageWork(law, r), m, &halfPasses);
-            const auto run = runPassage(face, law, v0);
+            const auto run = runPassage(faceRaw, law, v0);
             EXPECT_NEAR(run.finalSpeed / half, 1.0, 5e-3) << deg << " " << v0;
             EXPECT_EQ(run.passed, halfPasses);
         }
@@ -513,12 +583,13 @@ TEST(CapillaryPinning, ReducedRunsPinAtRCosThetaOrLeaveAsThe1DReferenceSays) {
                 EXPECT_NEAR(ref.h / r, std::cos(rad(q.deg)), 5e-3);
             }
         }
-        // The paper's estimator: right side and outcome here (these runs are far from a
-        // threshold), its equilibrium offset is measured by `granula validate`.
+        // The paper's estimator on the three-cell average, tilted 30 deg: the same outcome
+        // (these runs are far from a threshold) and pinned within 5 % of r of h_eq (`granula
+        // validate capillary-pinning` measures 2.2 % over its 21 runs).
         const auto run = runPinning(paper, law, q.eta, 1e-6);
         EXPECT_EQ(run.ejected, ref.ejected) << paper.label << " " << q.deg << " " << q.eta;
         if (!run.ejected) {
-            EXPECT_GT(run.finalHeight * std::cos(rad(q.deg)), 0.0);
+            EXPECT_NEAR(run.finalHeight / r, std::cos(rad(q.deg)), 0.05) << q.deg;
         }
     }
 }

@@ -132,8 +132,7 @@ int runCapillaryCase(const Case& c, const RunOptions& o) {
     if (mode != SurfaceMode::Analytic) {
         field = fieldFromShape(c, shape);
         if (mode == SurfaceMode::AlphaGradient) {
-            AlphaGradientSurface a;
-            a.minGradientDx = readMinGradient(c);
+            AlphaGradientSurface a = readAlphaGradientSurface(c);
             a.update(field.grid, *field.alpha);
             surface = std::move(a);
         } else {

@@ -5,30 +5,64 @@
 
 namespace granula {
 
+namespace {
+
+// Along axis d, the cells below and above (clamped at the box's sides).
+struct Neighbours {
+    std::size_t lo, hi;
+    int span; // cells between lo and hi: 2 inside, 1 at a side, 0 on a one-cell axis
+};
+Neighbours neighbours(const Grid& g, int i, int j, int k, int d) {
+    const int dims[3] = {g.nx, g.ny, g.nz};
+    int lo[3] = {i, j, k}, hi[3] = {i, j, k};
+    const int c = lo[d];
+    lo[d] = c > 0 ? c - 1 : c;
+    hi[d] = c < dims[d] - 1 ? c + 1 : c;
+    return {g.index(lo[0], lo[1], lo[2]), g.index(hi[0], hi[1], hi[2]), hi[d] - lo[d]};
+}
+
+} // namespace
+
 void AlphaGradientSurface::update(const Grid& g, const std::vector<double>& alpha,
                                   const std::vector<double>* curvature) {
     grid_ = g;
     curvature_ = curvature;
     cells_.resize(g.cells());
-    const int dims[3] = {g.nx, g.ny, g.nz};
+    const std::vector<double>* seen = &alpha;
+    if (smoothAlpha) {
+        // Three passes of a three-cell average, one per axis (a 27-cell box). At a side of the
+        // box the outermost cell counts twice, which keeps a uniform field uniform.
+        smoothed_ = alpha;
+        scratch_.resize(g.cells());
+        for (int d = 0; d < 3; ++d) {
+#pragma omp parallel for collapse(2) schedule(static)
+            for (int k = 0; k < g.nz; ++k)
+                for (int j = 0; j < g.ny; ++j)
+                    for (int i = 0; i < g.nx; ++i) {
+                        const Neighbours n = neighbours(g, i, j, k, d);
+                        const std::size_t c = g.index(i, j, k);
+                        scratch_[c] = (smoothed_[n.lo] + smoothed_[c] + smoothed_[n.hi]) / 3.0;
+                    }
+            smoothed_.swap(scratch_);
+        }
+        seen = &smoothed_;
+    }
+    const std::vector<double>& a = *seen;
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
             for (int i = 0; i < g.nx; ++i) {
-                const int c[3] = {i, j, k};
+                const std::size_t c = g.index(i, j, k);
                 double grad[3];
                 for (int d = 0; d < 3; ++d) {
-                    int lo[3] = {i, j, k}, hi[3] = {i, j, k};
-                    // Central differences inside, one-sided at the boundary.
-                    lo[d] = c[d] > 0 ? c[d] - 1 : c[d];
-                    hi[d] = c[d] < dims[d] - 1 ? c[d] + 1 : c[d];
-                    const int span = hi[d] - lo[d];
-                    grad[d] = span ? (alpha[g.index(hi[0], hi[1], hi[2])] -
-                                      alpha[g.index(lo[0], lo[1], lo[2])]) /
-                                         (span * g.dx)
-                                   : 0.0;
+                    const Neighbours n = neighbours(g, i, j, k, d);
+                    const double below = a[c] - a[n.lo], above = a[n.hi] - a[c];
+                    if (smoothAlpha) // the side that stays inside the ramp (header)
+                        grad[d] = (std::abs(below) > std::abs(above) ? below : above) / g.dx;
+                    else // central inside, one-sided at a side of the box
+                        grad[d] = n.span ? (below + above) / (n.span * g.dx) : 0.0;
                 }
-                cells_[g.index(i, j, k)] = {alpha[g.index(i, j, k)], grad[0], grad[1], grad[2]};
+                cells_[c] = {a[c], grad[0], grad[1], grad[2], alpha[c]};
             }
     // A corner contributes where its |grad alpha| dx could reach the threshold: the
     // interpolated gradient is a convex blend of the corners'.
@@ -69,8 +103,9 @@ SurfaceSample AlphaGradientSurface::sample(const Vec3& x, double, bool wantLiqui
         step[c] = n[c] > 1 ? stride[c] : 0;
     }
     auto lerp = [](const CellValues& a, const CellValues& b, double t) {
-        return CellValues{a.alpha + t * (b.alpha - a.alpha), a.gx + t * (b.gx - a.gx),
-                          a.gy + t * (b.gy - a.gy), a.gz + t * (b.gz - a.gz)};
+        return CellValues{a.seen + t * (b.seen - a.seen), a.gx + t * (b.gx - a.gx),
+                          a.gy + t * (b.gy - a.gy), a.gz + t * (b.gz - a.gz),
+                          a.alpha + t * (b.alpha - a.alpha)};
     };
     const CellValues* c = cells_.data() + base;
     const std::size_t sx = step[0], sy = step[1], sz = step[2];
@@ -90,16 +125,16 @@ SurfaceSample AlphaGradientSurface::sample(const Vec3& x, double, bool wantLiqui
     const CellValues y1 =
         lerp(lerp(c[sz], c[sz + sx], f[0]), lerp(c[sz + sy], c[sz + sy + sx], f[0]), f[1]);
     const CellValues v = lerp(y0, y1, f[2]);
-    const double alpha = v.alpha;
     const Vec3 grad(v.gx, v.gy, v.gz);
     const double kappa = curvature_ ? interpolate(g, *curvature_, x) : 0.0;
     SurfaceSample out;
-    out.liquidFraction = alpha;
+    out.liquidFraction = v.alpha;
     const double gn = norm(grad);
     if (!(gn * g.dx > minGradientDx)) return out;
     out.surface = true;
-    out.h = (alpha - 0.5) / gn;
-    out.normal = grad / gn;
+    const double toUnit = 1.0 / gn; // one division instead of four
+    out.h = (v.seen - 0.5) * toUnit;
+    out.normal = grad * toUnit;
     out.curvature = kappa;
     return out;
 }

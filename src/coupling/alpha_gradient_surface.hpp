@@ -5,11 +5,23 @@
 //     h_c = (alpha_p - 0.5) / |grad alpha_p|,   n = grad alpha_p / |grad alpha_p|,
 //
 // alpha_p and grad alpha_p trilinearly interpolated at the particle centre from cell-centred
-// values (alpha itself, and grad alpha by central differences), so that h_c is continuous.
-// Sign: alpha = 1 in the liquid, so h_c > 0 there and n points into it (the printed
-// (alpha_b - alpha_p) would need sin(omega - Theta)). No surface where |grad alpha| dx is below
-// minGradientDx. Units: m, 1/m. Validity: any alpha field; on an interface smeared over one
-// cell the estimate of h_c is off by up to a factor 2 (docs/VALIDATION.md, "Capillary model").
+// values, so that h_c is continuous. Sign: alpha = 1 in the liquid, so h_c > 0 there and n
+// points into it (the printed (alpha_b - alpha_p) would need sin(omega - Theta)). No surface
+// where |grad alpha| dx is below minGradientDx. Units: m, 1/m.
+//
+// Which alpha the estimator reads (smoothAlpha):
+// - true (default): alpha averaged over three cells along each axis in turn, with grad alpha
+//   the one-sided difference of larger magnitude. The geometric VoF keeps the interface one
+//   cell thick, and there the estimator assumes a ramp it does not have: h_c comes out up to
+//   twice the distance, so the passage work halves (docs/VALIDATION.md). A three-cell average
+//   of a plane's cut fractions is a linear ramp of width 3 dx, for every sub-cell offset, and
+//   the one-sided difference stays inside the ramp where the central one reaches past its end:
+//   h_c is then exact within dx/2 of a grid-aligned plane, and near it when the plane is
+//   tilted. The paper's algebraic VoF carried an interface smeared over a few cells anyway.
+// - false: the estimator on the raw field with central differences, as printed.
+// The liquid fraction a sample returns (the wet/dry rule) is always the raw alpha.
+// Validity: any alpha field. The averages move the 0.5 level of a drop of radius R inward by
+// about 3 dx^2 / (4 R), uniformly (0.13 dx at R = 7.5 dx; test).
 #include "core/grid.hpp"
 #include "coupling/surface_sample.hpp"
 
@@ -21,6 +33,7 @@ namespace granula {
 class AlphaGradientSurface {
   public:
     double minGradientDx = 1e-3;
+    bool smoothAlpha = true;
 
     // Take a new alpha field (and optionally a cell-centred total curvature for the pressure
     // force): recomputes the cell-centred gradient. The fields must outlive the surface.
@@ -31,13 +44,15 @@ class AlphaGradientSurface {
     const Grid& grid() const { return grid_; }
 
   private:
-    // alpha and its gradient side by side: the eight corners of a sample are eight loads.
+    // The fields side by side: the eight corners of a sample are eight loads. seen: the
+    // alpha the estimator reads; alpha: the raw one.
     struct CellValues {
-        double alpha, gx, gy, gz;
+        double seen, gx, gy, gz, alpha;
     };
     Grid grid_;
     const std::vector<double>* curvature_ = nullptr;
     std::vector<CellValues> cells_;
+    std::vector<double> smoothed_, scratch_; // the three-cell averages, kept to reuse the memory
     // Per stencil base cell: whether any of its eight corners has a gradient above the
     // threshold; where none has, there is no surface and the sample stops early.
     std::vector<std::uint8_t> near_;

@@ -23,6 +23,10 @@ void declareCapillaryKeys(Schema& s, bool fromFluid) {
     s.real("surface.min_gradient", "", "alpha_gradient: no surface where |grad alpha| dx is below")
         .range(0.0, 1.0, true, false)
         .defaultsTo(1e-3);
+    s.boolean("surface.alpha_smoothing",
+              "alpha_gradient: read alpha averaged over three cells (exact on grid-aligned "
+              "planes); false: the raw field, as printed")
+        .defaultsTo(true);
 
     s.boolean("capillary.enabled", "capillary force of eq. 18").defaultsTo(true);
     if (!fromFluid) s.real("capillary.surface_tension", "N/m", "surface tension sigma").positive();
@@ -49,8 +53,11 @@ SurfaceMode readSurfaceMode(const Case& c) {
     return surfaceModeFromName(c.text("surface.mode"));
 }
 
-double readMinGradient(const Case& c) {
-    return c.real("surface.min_gradient");
+AlphaGradientSurface readAlphaGradientSurface(const Case& c) {
+    AlphaGradientSurface a;
+    a.minGradientDx = c.real("surface.min_gradient");
+    a.smoothAlpha = c.boolean("surface.alpha_smoothing");
+    return a;
 }
 
 CouplingParams readCouplingParams(const Case& c, const FluidProperties* fluid) {

@@ -19,6 +19,7 @@ SurfaceMode readSurfaceMode(const Case& c);
 CouplingParams readCouplingParams(const Case& c, const FluidProperties* fluid = nullptr);
 // surface.shape with its keys, for surface.mode = "analytic" (and to build a fixed alpha field).
 Surface readAnalyticSurface(const Case& c);
-double readMinGradient(const Case& c);
+// The alpha_gradient surface with its surface.* settings (no field yet).
+AlphaGradientSurface readAlphaGradientSurface(const Case& c);
 
 } // namespace granula

@@ -42,11 +42,8 @@ DryingSetup buildDrying(const Case& c) {
     Surface surface;
     if (mode == SurfaceMode::Plic)
         surface = PlicSurface{};
-    else {
-        AlphaGradientSurface a;
-        a.minGradientDx = readMinGradient(c);
-        surface = a;
-    }
+    else
+        surface = readAlphaGradientSurface(c);
     EvaporationParams evap = b.fluid.evap;
     evap.diffusion *= c.real("evaporation.speedup");
     b.run = std::make_unique<DryingRun>(

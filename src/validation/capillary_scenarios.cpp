@@ -20,9 +20,10 @@ std::vector<FlatInterface> capillaryInterfaces(bool reduced) {
             {"tilted30", 30.0, 0.37}};
 }
 
-SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f) {
+SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f, bool rawAlpha) {
     SurfaceCase s;
     s.mode = mode;
+    s.rawAlpha = rawAlpha && mode == SurfaceMode::AlphaGradient;
     const double dx = kCapillaryGridSpacing, t = f.tiltDeg * std::numbers::pi / 180.0;
     s.normal = Vec3(std::sin(t), 0.0, std::cos(t));
     // A generic lateral position, so that the particle's column is no symmetry line.
@@ -32,7 +33,7 @@ SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f) {
         s.surface = PlaneSurface{s.point, s.normal};
         return s;
     }
-    s.label = surfaceModeName(mode) + "/" + f.label;
+    s.label = surfaceModeName(mode) + (s.rawAlpha ? "_raw/" : "/") + f.label;
     s.grid.nx = s.grid.ny = s.grid.nz = 10;
     s.grid.dx = dx;
     auto alpha = std::make_shared<std::vector<double>>(s.grid.cells());
@@ -45,6 +46,7 @@ SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f) {
     s.alpha = alpha;
     if (mode == SurfaceMode::AlphaGradient) {
         AlphaGradientSurface a;
+        a.smoothAlpha = !s.rawAlpha;
         a.update(s.grid, *alpha);
         s.surface = std::move(a);
     } else {
@@ -60,6 +62,9 @@ std::vector<SurfaceCase> capillarySurfaceCases(bool reduced) {
     out.push_back(makeSurfaceCase(SurfaceMode::Analytic, {}));
     for (SurfaceMode m : {SurfaceMode::AlphaGradient, SurfaceMode::Plic})
         for (const auto& f : capillaryInterfaces(reduced)) out.push_back(makeSurfaceCase(m, f));
+    if (!reduced)
+        for (const auto& f : capillaryInterfaces(reduced))
+            out.push_back(makeSurfaceCase(SurfaceMode::AlphaGradient, f, true));
     return out;
 }
 

@@ -31,16 +31,18 @@ std::vector<FlatInterface> capillaryInterfaces(bool reduced);
 
 // One surface representation of one flat interface, ready to build couplings from.
 struct SurfaceCase {
-    std::string label; // "analytic" or "<mode>/<interface label>"
+    std::string label; // "analytic" or "<mode>/<interface label>", "alpha_gradient_raw/..."
     SurfaceMode mode = SurfaceMode::Analytic;
-    Vec3 point, normal; // the true plane (normal into the liquid)
+    bool rawAlpha = false; // alpha_gradient without the three-cell average: measured only
+    Vec3 point, normal;    // the true plane (normal into the liquid)
     Grid grid;
     std::shared_ptr<const std::vector<double>> alpha; // exact cut fractions, for field modes
     Surface surface;                                  // built (gradient or planes precomputed)
     double trueDistance(const Vec3& x) const { return dot(x - point, normal); }
 };
-SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f);
-// analytic once, then alpha_gradient and plic for every interface.
+SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f, bool rawAlpha = false);
+// analytic once, then alpha_gradient and plic for every interface; the full size also the
+// raw-field alpha_gradient (the estimator as printed), for comparison.
 std::vector<SurfaceCase> capillarySurfaceCases(bool reduced);
 
 double capillaryParticleMass(double r = kCapillaryRadius, double rho = kCapillaryDensity);
