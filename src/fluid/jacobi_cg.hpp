@@ -20,11 +20,12 @@ class JacobiCg {
     std::size_t size() const { return std::size_t(n_[0]) * n_[1] * n_[2]; }
 
   private:
-    double applyAndDot(const StencilSystem& A, const std::vector<double>& v,
-                       std::vector<double>& out) const; // out = A v, returns v·out
+    double applyPlane(const StencilSystem& A, const std::vector<double>& v,
+                      std::vector<double>& out, int k) const; // out = A v on plane k
     int n_[3];
     std::array<bool, 3> periodic_;
-    std::vector<double> r_, z_, p_, q_;
+    std::vector<double> r_, z_, p_, q_, invDiag_;
+    std::vector<double> partial_; // per-thread partial dot products
 };
 
 } // namespace granula
