@@ -203,3 +203,24 @@ TEST(Granule, RadialProfileCountsOverlapsOnce) {
         solid += b.solidFraction * 4.0 / 3 * kPi * (std::pow(b.outer, 3) - std::pow(b.inner, 3));
     EXPECT_NEAR(solid / unionVolume(x, rad), 1.0, 1e-12);
 }
+
+TEST(Granule, BoxClearanceIsTheNearestSideOfTheGranulesSpheres) {
+    // A chain of three spheres in contact along x, and a stray near the x+ side: the stray is
+    // no part of the granule, so the nearest side is the granule's own z- (gap 0.2 r).
+    const std::vector<Vec3> x = {{3 * r, 4 * r, 1.2 * r},
+                                 {5 * r, 4 * r, 1.2 * r},
+                                 {7 * r, 4 * r, 1.2 * r},
+                                 {19.5 * r, 4 * r, 5 * r}};
+    const std::vector<double> rad(4, r);
+    const auto m = measureGranule(x, rad);
+    ASSERT_EQ(m.granule, 3u);
+    EXPECT_NEAR(m.lower.x, 2 * r, 1e-18);
+    EXPECT_NEAR(m.upper.x, 8 * r, 1e-18);
+    const auto c = boxClearance(m, Vec3{}, Vec3(20 * r, 10 * r, 10 * r));
+    EXPECT_NEAR(c.gap, 0.2 * r, 1e-18);
+    EXPECT_STREQ(c.side, "z-");
+    // Overlapping a side: a negative gap.
+    const auto o = boxClearance(m, Vec3(2.5 * r, 0, 0), Vec3(20 * r, 10 * r, 10 * r));
+    EXPECT_NEAR(o.gap, -0.5 * r, 1e-18);
+    EXPECT_STREQ(o.side, "x-");
+}

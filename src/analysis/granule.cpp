@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <unordered_map>
@@ -123,7 +124,12 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
     }
     m.centreOfMass = m.centreOfMass / mass;
     double rg2 = 0;
+    m.lower = m.upper = x[0];
     for (std::size_t i = 0; i < x.size(); ++i) {
+        for (int d = 0; d < 3; ++d) {
+            m.lower[d] = std::min(m.lower[d], x[i][d] - r[i]);
+            m.upper[d] = std::max(m.upper[d], x[i][d] + r[i]);
+        }
         const double s = norm(x[i] - m.centreOfMass);
         m.outerRadius = std::max(m.outerRadius, s + r[i]);
         rg2 += s * s;
@@ -191,6 +197,17 @@ std::vector<RadialBin> radialProfile(const std::vector<Vec3>& x, const std::vect
         bins[k].solidFraction = (inBall[k + 1] - inBall[k]) / shell;
     }
     return bins;
+}
+
+BoxClearance boxClearance(const GranuleMeasures& m, const Vec3& boxMin, const Vec3& boxMax) {
+    static const char* names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+    BoxClearance c{std::numeric_limits<double>::infinity(), ""};
+    for (int d = 0; d < 3; ++d) {
+        const double gaps[2] = {m.lower[d] - boxMin[d], boxMax[d] - m.upper[d]};
+        for (int s = 0; s < 2; ++s)
+            if (gaps[s] < c.gap) c = {gaps[s], names[2 * d + s]};
+    }
+    return c;
 }
 
 } // namespace granula

@@ -37,7 +37,16 @@ struct GranuleMeasures {
     double radiusOfGyration = 0; // of the centres
     double meanCoordination = 0; // contacts per particle in the granule
     Vec3 centreOfMass;
+    Vec3 lower, upper; // the granule's extent: min (x - r) and max (x + r) per axis
 };
+
+// How close a granule comes to the sides of its box: the smallest distance of one of its
+// spheres to a side (negative: overlapping it), and which side ("x-", ..., "z+").
+struct BoxClearance {
+    double gap = 0;
+    const char* side = "";
+};
+BoxClearance boxClearance(const GranuleMeasures& m, const Vec3& boxMin, const Vec3& boxMax);
 
 // Equal spheres are assumed for the hull (Steiner); radii may differ slightly elsewhere.
 GranuleMeasures measureGranule(const std::vector<Vec3>& x, const std::vector<double>& r);

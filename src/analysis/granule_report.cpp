@@ -34,6 +34,19 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
                          m.centreOfMass.y, m.centreOfMass.z);
         if (facts.liquidLeft) j << fmt::format("  \"liquid_left\": {:.6g},\n", *facts.liquidLeft);
         if (facts.dry) j << fmt::format("  \"dry\": {},\n", *facts.dry ? 1 : 0);
+        if (facts.box && m.granule) {
+            const BoxClearance b = boxClearance(m, facts.box->first, facts.box->second);
+            const bool touches = b.gap < kTouchingGapOverRadius * rMean;
+            j << fmt::format("  \"box_gap\": {:.6g},\n", b.gap);
+            j << fmt::format("  \"box_gap_side\": \"{}\",\n", b.side);
+            j << fmt::format("  \"touches_box\": {},\n", touches ? 1 : 0);
+            if (touches)
+                fmt::print(stderr,
+                           "warning: the granule touches the box's {} side (gap {:.3g} m, within "
+                           "{:g} r): its shape there may be the wall's; a larger domain keeps "
+                           "it clear\n",
+                           b.side, b.gap, kTouchingGapOverRadius);
+        }
         j << fmt::format("  \"simulated_time\": {:.6g},\n", facts.simulatedTime);
         j << fmt::format("  \"wall_time\": {:.6g}\n", facts.wallTime);
         j << "}\n";

@@ -6,16 +6,24 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 namespace granula {
 
 struct RunFacts {
     double simulatedTime = 0;
     double wallTime = 0;
-    std::optional<double> liquidLeft; // fraction of the initial liquid volume
-    std::optional<bool> dry;          // a drying run: did it end dry (or at its end time)?
+    std::optional<double> liquidLeft;         // fraction of the initial liquid volume
+    std::optional<bool> dry;                  // a drying run: did it end dry (or at its end time)?
+    std::optional<std::pair<Vec3, Vec3>> box; // the box's corners, where known
 };
 
+// A granule within a tenth of a particle radius of a side of its box has met it: its shape may
+// be the wall's, not the drying's.
+constexpr double kTouchingGapOverRadius = 0.1;
+
+// Writes the files; where the box is known, granule.json also says how close the granule came
+// to its sides, and a granule that touches one is reported on stderr.
 GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::vector<Vec3>& x,
                                    const std::vector<double>& r, const RunFacts& facts);
 

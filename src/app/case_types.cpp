@@ -65,4 +65,10 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
     return {ct, loadCase(file, schema, overrides)};
 }
 
+std::optional<std::pair<Vec3, Vec3>> boxOf(const Case& c) {
+    if (!c.has("domain.max")) return std::nullopt;
+    if (c.has("domain.walls") && !c.boolean("domain.walls")) return std::nullopt;
+    return std::pair{c.has("domain.min") ? c.vector("domain.min") : Vec3{}, c.vector("domain.max")};
+}
+
 } // namespace granula

@@ -4,7 +4,9 @@
 #include "core/case_file.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granula {
@@ -30,6 +32,8 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
                                               const std::vector<std::string>& overrides,
                                               Schema& schemaStorage);
 void declareCommonKeys(Schema& s);
+// The box's corners (domain.min, domain.max) where its sides are walls, for the granule report.
+std::optional<std::pair<Vec3, Vec3>> boxOf(const Case& c);
 
 // Case types (one file each).
 void declareDemCase(Schema& s);

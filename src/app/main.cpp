@@ -27,7 +27,12 @@ static int analyzeRun(const std::filesystem::path& dir, std::filesystem::path sn
             throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
     }
     const auto s = readParticlesVtu(snapshot);
-    const auto m = writeGranuleReport(dir, s.position, s.radius, RunFacts{});
+    RunFacts facts;
+    if (std::filesystem::exists(dir / "case.toml")) { // the run's resolved case: its box
+        Schema schema;
+        facts.box = boxOf(readCaseFile(dir / "case.toml", {}, schema).second);
+    }
+    const auto m = writeGranuleReport(dir, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays)\n", snapshot.string(), m.particles,
                m.granule, m.strays);
     fmt::print("packing density {:.4f} in the hull, {:.4f} in the sphere of the hull's volume; "

@@ -300,7 +300,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                           RunFacts{fluid.time(), wall, run.liquidLeft(), dry()});
+                           RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c)});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

@@ -12,6 +12,10 @@ for f in granule.json radial_profile.csv cross_section.csv history.csv particles
   test -s "$out/dry/$f" || { echo "missing $f"; exit 1; }
 done
 grep -q '"liquid_left": 0.000' "$out/dry/granule.json"
+grep -q '"box_gap_side": "[xyz][-+]"' "$out/dry/granule.json"
+# analyze measures the last snapshot again, with the run's box (case.toml).
+"$granula" analyze "$out/dry" > /dev/null
+grep -q '"touches_box": [01]' "$out/dry/granule.json"
 head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
 # Restart: half-way, then on to the same end, gives the same last state.
 "$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
