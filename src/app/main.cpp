@@ -29,8 +29,13 @@ static int analyzeRun(const std::filesystem::path& dir, std::filesystem::path sn
     const auto s = readParticlesVtu(snapshot);
     RunFacts facts;
     if (std::filesystem::exists(dir / "case.toml")) { // the run's resolved case: its box
-        Schema schema;
-        facts.box = boxOf(readCaseFile(dir / "case.toml", {}, schema).second);
+        try {
+            Schema schema;
+            facts.box = boxOf(readCaseFile(dir / "case.toml", {}, schema).second);
+        } catch (const std::exception& e) { // the box is optional: measure without it
+            fmt::print(stderr, "note: {}: {}; the granule's distance to the box is not measured\n",
+                       (dir / "case.toml").string(), e.what());
+        }
     }
     const auto m = writeGranuleReport(dir, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays)\n", snapshot.string(), m.particles,

@@ -87,7 +87,7 @@ void AlphaGradientSurface::update(const Grid& g, const std::vector<double>& alph
 
 // The trilinear interpolation of core/grid.hpp (same clamping at the boundary), written out
 // for the interleaved cells: the corner offsets are fixed strides and the eight corners are
-// blended by successive linear interpolation, four fields at once.
+// blended by successive linear interpolation, five fields at once.
 SurfaceSample AlphaGradientSurface::sample(const Vec3& x, double, bool wantLiquidFraction) const {
     const Grid& g = grid_;
     const int n[3] = {g.nx, g.ny, g.nz};

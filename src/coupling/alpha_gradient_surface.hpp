@@ -21,7 +21,11 @@
 // - false: the estimator on the raw field with central differences, as printed.
 // The liquid fraction a sample returns (the wet/dry rule) is always the raw alpha.
 // Validity: any alpha field. The averages move the 0.5 level of a drop of radius R inward by
-// about 3 dx^2 / (4 R), uniformly (0.13 dx at R = 7.5 dx; test).
+// about 3 dx^2 / (4 R), uniformly (0.1 dx by that formula at R = 7.5 dx, 0.14 dx measured;
+// test). The average does not keep thin liquid: a sheet one cell thick peaks at 1/3 and a
+// 2 x 2-cell filament at 4/9, so particles in such a bridge see no surface above 0.5 (h_c < 0,
+// the gas side) while the raw alpha calls them wet; so do drops of under ~1.5 cells. At an
+// extremum along an axis the gradient takes the steeper side, not the central zero.
 #include "core/grid.hpp"
 #include "coupling/surface_sample.hpp"
 

@@ -75,7 +75,7 @@ SolveStats JacobiCg::solve(const StencilSystem& A, const std::vector<double>& b,
     const std::size_t plane = std::size_t(n_[0]) * n_[1];
     const bool parallel = n > kParallelCells;
     const int threads = parallel ? omp_get_max_threads() : 1;
-    constexpr std::size_t kStride = 8; // one cache line per thread's partials
+    constexpr std::size_t kStride = 8; // 64 bytes per thread, against sharing a cache line
     partial_.assign(std::size_t(threads) * kStride, 0.0);
     SolveStats st;
 #pragma omp parallel num_threads(threads) if (parallel)

@@ -121,7 +121,6 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
     std::vector<Check> checks;
     for (std::size_t s = 0; s < surfaces.size(); ++s) {
         const SurfaceCase& sc = surfaces[s];
-        // alpha_gradient's errors are the estimator's, measured; the raw field's outcomes too.
         // alpha_gradient's errors are the estimator's: measured. The raw field's outcomes too.
         const bool paper = sc.mode == SurfaceMode::AlphaGradient;
         double worst = 0.0, worstPassed = 0.0, worstRepelled = 0.0;

@@ -99,7 +99,6 @@ std::vector<Check> validateCapillaryPinning(const ValidationOptions& o) {
 
     for (std::size_t s = 0; s < surfaces.size(); ++s) {
         const SurfaceCase& sc = surfaces[s];
-        // alpha_gradient's errors are the estimator's, measured; the raw field's outcomes too.
         // alpha_gradient's errors are the estimator's: measured. The raw field's outcomes too.
         const bool paper = sc.mode == SurfaceMode::AlphaGradient;
         const double inf = std::numeric_limits<double>::infinity(), strict = sc.rawAlpha ? inf : 0;

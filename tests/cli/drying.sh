@@ -16,6 +16,9 @@ grep -q '"box_gap_side": "[xyz][-+]"' "$out/dry/granule.json"
 # analyze measures the last snapshot again, with the run's box (case.toml).
 "$granula" analyze "$out/dry" > /dev/null
 grep -q '"touches_box": [01]' "$out/dry/granule.json"
+# A case.toml it cannot read (here an unknown key) only costs the box: analyze still measures.
+echo 'not_a_key = 1' >> "$out/dry/case.toml"
+"$granula" analyze "$out/dry" 2>&1 >/dev/null | grep -q "distance to the box is not measured"
 head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
 # Restart: half-way, then on to the same end, gives the same last state.
 "$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
