@@ -30,22 +30,25 @@ void AlphaGradientSurface::update(const Grid& g, const std::vector<double>& alph
     cells_.resize(g.cells());
     const std::vector<double>* seen = &alpha;
     if (smoothAlpha) {
-        // Three passes of a three-cell average, one per axis (a 27-cell box). At a side of the
-        // box the outermost cell counts twice, which keeps a uniform field uniform.
-        smoothed_ = alpha;
+        // Three passes of a three-cell average, one per axis (a 27-cell box): alpha -> scratch
+        // -> smoothed -> scratch. At a side of the box the outermost cell counts twice, which
+        // keeps a uniform field uniform.
+        smoothed_.resize(g.cells());
         scratch_.resize(g.cells());
-        for (int d = 0; d < 3; ++d) {
+        auto average = [&](const std::vector<double>& from, std::vector<double>& to, int d) {
 #pragma omp parallel for collapse(2) schedule(static)
             for (int k = 0; k < g.nz; ++k)
                 for (int j = 0; j < g.ny; ++j)
                     for (int i = 0; i < g.nx; ++i) {
                         const Neighbours n = neighbours(g, i, j, k, d);
                         const std::size_t c = g.index(i, j, k);
-                        scratch_[c] = (smoothed_[n.lo] + smoothed_[c] + smoothed_[n.hi]) / 3.0;
+                        to[c] = (from[n.lo] + from[c] + from[n.hi]) / 3.0;
                     }
-            smoothed_.swap(scratch_);
-        }
-        seen = &smoothed_;
+        };
+        average(alpha, scratch_, 0);
+        average(scratch_, smoothed_, 1);
+        average(smoothed_, scratch_, 2);
+        seen = &scratch_;
     }
     const std::vector<double>& a = *seen;
 #pragma omp parallel for collapse(2) schedule(static)

@@ -56,7 +56,8 @@ class AlphaGradientSurface {
     Grid grid_;
     const std::vector<double>* curvature_ = nullptr;
     std::vector<CellValues> cells_;
-    std::vector<double> smoothed_, scratch_; // the three-cell averages, kept to reuse the memory
+    // The three-cell averages (scratch_ holds the result), kept to reuse the memory.
+    std::vector<double> smoothed_, scratch_;
     // Per stencil base cell: whether any of its eight corners has a gradient above the
     // threshold; where none has, there is no surface and the sample stops early.
     std::vector<std::uint8_t> near_;
