@@ -81,3 +81,40 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
     EXPECT_NEAR(b.time, a.time, 0.02 * a.time);
     EXPECT_NEAR(b.packing, a.packing, 0.05 * a.packing);
 }
+
+// The particles' reaction reaches the fluid one step late, on a step of another length: it must
+// still hand over the impulse the particles received, Σ F_n Δt_n, not Σ F_n Δt_{n+1}. With the
+// momentum budget on, the fluid's force term plus the particles' coupling impulse is then the
+// last step's impulse alone (not yet handed over), to round-off, however much Δt varied; and
+// the budget's terms add up to the fluid's momentum change.
+TEST(Drying, ReactionHandsOverTheParticlesImpulseWhenTheStepChanges) {
+    Schema s;
+    declareCommonKeys(s);
+    declareDryingKeys(s);
+    std::string text = tinyDrop();
+    text.replace(text.find("[output]"), 8, "[output]\nmomentum_budget = true");
+    const Case c = parseCase(text, "tiny_drop.toml", s);
+    DryingSetup setup = buildDrying(c);
+    DryingRun& run = *setup.run;
+    const Vec3 start = run.fluid().momentum();
+    double dtMin = 1e9, dtMax = 0, impulseScale = 0;
+    Vec3 lastImpulse;
+    for (int n = 0; n < 150; ++n) {
+        const DryingStepReport r = run.step(1e9);
+        dtMin = std::min(dtMin, r.dt), dtMax = std::max(dtMax, r.dt);
+        lastImpulse = run.lastCouplingForce() * r.dt;
+        double magnitude = 0;
+        for (const auto& f : run.dem().particles().external) magnitude += norm(f) * r.dt;
+        impulseScale = std::max(impulseScale, magnitude);
+    }
+    ASSERT_GT(dtMax, 1.2 * dtMin) << "the step must vary for this test to mean anything";
+    const MomentumBudget& b = run.fluid().momentumBudget();
+    const auto& pm = run.particleMomentum();
+    EXPECT_LT(norm(b.force + pm.coupling - lastImpulse), 1e-12 * impulseScale * 150);
+    const Vec3 sum =
+        b.outside + b.interface + b.advection + b.force + b.viscous + b.surface + b.pressure;
+    const Vec3 change = run.fluid().momentum() - start;
+    EXPECT_LT(norm(sum - change), 1e-10 * (norm(change) + norm(b.force)));
+    // Surface tension with its net force removed adds nothing.
+    EXPECT_LT(norm(b.surface), 1e-12 * norm(b.force));
+}

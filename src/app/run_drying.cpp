@@ -21,6 +21,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 
 namespace granula {
 
@@ -101,6 +102,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         for (int d = 0; d < 3; ++d)
             fluid.faceVelocityMutable().c[d].data = r.read<double>("fluid.u" + std::to_string(d));
         fluid.volumeForce() = r.read<Vec3>("fluid.force");
+        // Checkpoints written before the force carried its step length: none (as then).
+        fluid.setVolumeForceDuration(
+            r.has("fluid.force_duration") ? r.value<double>("fluid.force_duration") : 0.0);
         fluid.dragCoefficient() = r.read<double>("fluid.drag_coefficient");
         fluid.dragSource() = r.read<Vec3>("fluid.drag_source");
         fluid.restoreState(r.value<double>("fluid.time"), r.value<long>("fluid.steps"),
@@ -116,6 +120,20 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     HistoryCsv history =
         o.restart ? HistoryCsv::resume(o.outputDir / "history.csv", columns, fluid.time())
                   : HistoryCsv(o.outputDir / "history.csv", columns);
+    // The momentum budget, summed from the start of this run (a restart starts it again).
+    std::optional<HistoryCsv> budget;
+    if (fluid.options().momentumBudget) {
+        std::vector<std::string> cols = {"time"};
+        for (const char* term :
+             {"fluid", "outside", "interface", "advection", "force", "viscous", "surface",
+              "pressure", "particles", "coupling", "centre_shift_evaporation", "centre_shift_flow"})
+            for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(term) + axis);
+        const auto file = o.outputDir / "momentum_budget.csv";
+        budget.emplace(o.restart && std::filesystem::exists(file)
+                           ? HistoryCsv::resume(file, cols, fluid.time())
+                           : HistoryCsv(file, cols));
+    }
+    const Vec3 fluidMomentumAtStart = fluid.momentum();
     auto checkpoint = [&] {
         CheckpointWriter w(checkpointFile);
         saveDem(w, dem);
@@ -123,6 +141,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         for (int d = 0; d < 3; ++d)
             w.write("fluid.u" + std::to_string(d), fluid.faceVelocity().c[d].data);
         w.write("fluid.force", fluid.volumeForce());
+        w.value("fluid.force_duration", fluid.volumeForceDuration());
         w.write("fluid.drag_coefficient", fluid.dragCoefficient());
         w.write("fluid.drag_source", fluid.dragSource());
         w.write("fluid.pressure", fluid.pressure());
@@ -176,6 +195,16 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      m.x,
                      m.y,
                      m.z});
+        if (budget) {
+            const MomentumBudget& b = fluid.momentumBudget();
+            const auto& pb = run.particleMomentum();
+            std::vector<double> row = {fluid.time()};
+            for (const Vec3& v : {fluid.momentum() - fluidMomentumAtStart, b.outside, b.interface,
+                                  b.advection, b.force, b.viscous, b.surface, b.pressure, pb.change,
+                                  pb.coupling, pb.centreShiftEvaporation, pb.centreShiftFlow})
+                row.insert(row.end(), {v.x, v.y, v.z});
+            budget->row(row);
+        }
         if (snapshot && vtk) {
             snaps.write(dem, d);
             const std::string name = fmt::format("vtk/fluid_{:05d}.vti", fluidSnapshots++);

@@ -76,6 +76,8 @@ DryingStepReport DryingRun::step(double maxDt) {
     r.dt = std::min(fluid_->stableTimeStep(), maxDt);
     r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
     auto t0 = std::chrono::steady_clock::now();
+    const bool budget = fluid_->options().momentumBudget;
+    Vec3 centre = budget ? fluid_->liquidCentre() : Vec3{};
     // 2. evaporation
     if (evaporation_) {
         // Where a cell has no curvature estimate, the curvature of the equivalent sphere; and
@@ -95,11 +97,17 @@ DryingStepReport DryingRun::step(double maxDt) {
                                              fluid_->hasCurvature(), evap_, r.dt, fallback);
         }
         fluid_->alphaChangedBeforeStep();
+        if (budget) {
+            const Vec3 m = fluid_->liquidCentre();
+            particleMomentum_.centreShiftEvaporation += m - centre;
+            centre = m;
+        }
     }
     timing_.evaporation += seconds(t0);
     t0 = std::chrono::steady_clock::now();
     // 3. the fluid step, with the reaction of the previous step's coupling forces
     r.fluid = fluid_->step(r.dt);
+    if (budget) particleMomentum_.centreShiftFlow += fluid_->liquidCentre() - centre;
     timing_.fluid += seconds(t0);
     t0 = std::chrono::steady_clock::now();
     // 4. fluid -> particles
@@ -111,7 +119,9 @@ DryingStepReport DryingRun::step(double maxDt) {
     std::fill(dragSum_.begin(), dragSum_.end(), 0.0);
     std::fill(dragVelocitySum_.begin(), dragVelocitySum_.end(), Vec3{});
     dem_->setDt(r.dt / r.substeps);
+    const Vec3 before = particlesMomentum();
     for (int s = 0; s < r.substeps; ++s) dem_->step();
+    particleMomentum_.change += particlesMomentum() - before;
     timing_.dem += seconds(t0);
     // 6. particles -> fluid: the mean over the sub-steps of each particle's force, spread
     // from where the particle ended the step. Within one fluid step a particle moves a tiny
@@ -124,10 +134,12 @@ DryingStepReport DryingRun::step(double maxDt) {
         f *= w;
         couplingForce_ += f;
     }
+    particleMomentum_.coupling += couplingForce_ * r.dt;
     auto& f = fluid_->volumeForce();
     f.assign(fluid_->grid().cells(), Vec3{});
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
     spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
+    fluid_->setVolumeForceDuration(r.dt);
     if (coupling_.params().drag) {
         // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls
         // towards, v̄ = Σγv / Σγ.
@@ -144,6 +156,13 @@ DryingStepReport DryingRun::step(double maxDt) {
     }
     timing_.coupling += seconds(t0);
     return r;
+}
+
+Vec3 DryingRun::particlesMomentum() const {
+    const Particles& p = dem_->particles();
+    Vec3 m;
+    for (std::size_t i = 0; i < p.size(); ++i) m += p.mass[i] * p.velocity[i];
+    return m;
 }
 
 Vec3 DryingRun::lastReactionForce() const {

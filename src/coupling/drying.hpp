@@ -59,6 +59,17 @@ class DryingRun {
     Vec3 lastCouplingForce() const { return couplingForce_; }
     Vec3 lastReactionForce() const;
     double demTimeStep() const { return demDt_; }
+    // The particles' share of the momentum budget (FluidSolver::momentumBudget), summed over
+    // the steps, kg m/s: the impulse of the coupling forces handed to the fluid (its minus
+    // reaches the fluid one step later) and the change of Σ m v over the DEM sub-steps; their
+    // difference is the walls' push (the sub-steps' half kicks shift the impulse a little).
+    // With the budget on, also how far the liquid's centroid moved (m), summed over the steps:
+    // in the evaporation sink (which moves it without any momentum) and in the fluid step.
+    struct ParticleMomentum {
+        Vec3 coupling, change;
+        Vec3 centreShiftEvaporation, centreShiftFlow;
+    };
+    const ParticleMomentum& particleMomentum() const { return particleMomentum_; }
     // Wall seconds spent so far in each part of the step (the coupling is inside the DEM).
     struct Timing {
         double evaporation = 0, fluid = 0, dem = 0, coupling = 0, transfer = 0;
@@ -69,6 +80,7 @@ class DryingRun {
   private:
     void couplingForces(Particles& p);
     void updateSurface();
+    Vec3 particlesMomentum() const;
 
     std::unique_ptr<FluidSolver> fluid_;
     std::unique_ptr<Dem> dem_;
@@ -86,6 +98,7 @@ class DryingRun {
     std::vector<Vec3> dragVelocitySum_;
     DragSplit split_;
     Vec3 couplingForce_;
+    ParticleMomentum particleMomentum_;
     Timing timing_;
 };
 

@@ -71,6 +71,10 @@ void declareFluidKeys(Schema& s) {
               "advect rho u with the VoF's mass fluxes (conserves momentum across the interface; "
               "docs/VALIDATION.md)")
         .defaultsTo(false);
+    s.boolean("output.momentum_budget",
+              "write momentum_budget.csv: where the momentum of fluid and particles changes, "
+              "term by term (a diagnostic; docs/VALIDATION.md)")
+        .defaultsTo(false);
 
     s.boolean("evaporation.enabled", "apply the evaporation sink of eq. 12").defaultsTo(false);
     s.real("evaporation.diffusion_coefficient", "m^2/s", "vapour diffusion coefficient D")
@@ -140,6 +144,7 @@ FluidOptions readFluidOptions(const Case& c) {
     o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
     o.conservativeMomentum = c.boolean("solver.conservative_momentum");
     o.advectMomentum = c.boolean("solver.advect_momentum");
+    o.momentumBudget = c.boolean("output.momentum_budget");
     return o;
 }
 

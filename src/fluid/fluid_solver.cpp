@@ -97,13 +97,16 @@ TimeStepLimits FluidSolver::timeStepLimits() const {
     const double umax = maxSpeed();
     // The volume force (the particles' reaction) is explicit: the velocity it adds within
     // the step counts against the CFL number too, (u + a Δt) Δt ≤ C Δx, with a the largest
-    // acceleration |f|/ρ of a cell. Without a force this is C Δx/u.
+    // acceleration |f|/ρ of a cell. Without a force this is C Δx/u. With a duration τ the
+    // force adds the fixed kick a τ whatever the step: (u + a τ) Δt ≤ C Δx.
     double amax = 0;
     for (std::size_t c = 0; c < force_.size(); ++c)
         if (const double f2 = dot(force_[c], force_[c]); f2 > 0)
             amax = std::max(amax, std::sqrt(f2) / rho_[c]);
     const double cdx = opt_.cfl * grid_.dx;
-    if (amax > 0)
+    if (amax > 0 && forceDuration_ > 0)
+        l.advective = cdx / (umax + amax * forceDuration_);
+    else if (amax > 0)
         l.advective = 2 * cdx / (umax + std::sqrt(umax * umax + 4 * amax * cdx));
     else
         l.advective = umax > 0 ? cdx / umax : inf;
@@ -122,6 +125,14 @@ StepReport FluidSolver::step(double dt) {
     if (!(dt > 0) || !std::isfinite(dt)) throw SimulationError("fluid time step must be positive");
     u_.fillGhosts(opt_.boundaries);
     massFluxes_ = opt_.advectInterface && opt_.advectMomentum && opt_.conservativeMomentum;
+    const bool budget = opt_.momentumBudget;
+    if (budget) {
+        // rho_ is still that of the α before the outside change.
+        std::vector<double> rhoNow(alpha_.size());
+        for (std::size_t c = 0; c < alpha_.size(); ++c) rhoNow[c] = densityOf(alpha_[c]);
+        budgetMark_ = momentumOf(u_, rhoNow);
+        budget_.outside += budgetMark_ - momentumOf(u_, rho_);
+    }
     if (massFluxes_) {
         // Densities of the α the advection starts from (after any outside change, e.g. the
         // evaporation sink: the liquid it took leaves with its momentum).
@@ -135,11 +146,28 @@ StepReport FluidSolver::step(double dt) {
         updateMaterial();
     }
     r.curvature = curvatureStats_;
+    if (budget) {
+        const Vec3 m = momentum();
+        budget_.interface += m - budgetMark_;
+        budgetMark_ = m;
+    }
     momentumPredictor(dt);
+    if (budget) {
+        work_.fillGhosts(opt_.boundaries);
+        const Vec3 m = momentumOf(work_, rho_), f = forceImpulse(dt);
+        budget_.force += f;
+        budget_.advection += m - budgetMark_ - f;
+        budgetMark_ = m;
+    }
     if (opt_.coupledViscosity && viscousSolver_[0])
         coupledImplicitViscosity(dt, r);
     else
         implicitViscosity(dt, r);
+    if (budget) {
+        const Vec3 m = momentum();
+        budget_.viscous += m - budgetMark_;
+        budgetMark_ = m;
+    }
     project(dt, r);
     time_ += dt;
     ++steps_;
@@ -163,6 +191,7 @@ void FluidSolver::momentumPredictor(double dt) {
     const double dx = grid_.dx, rdx = 1.0 / dx, rdx2 = rdx * rdx;
     const bool viscous = props_.liquidViscosity > 0 || props_.gasViscosity > 0;
     const bool drag = dragK_.size() == alpha_.size() && dragB_.size() == alpha_.size();
+    const double fScale = forceScale(dt);
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         FaceComponent& out = work_.c[c];
@@ -172,7 +201,7 @@ void FluidSolver::momentumPredictor(double dt) {
             const double rho = faceDensity(c, i, j, k);
             double acc = props_.gravity[c];
             const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
-            acc += 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
+            acc += fScale * 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
             const double u0 = uc(i, j, k);
             const double uAdvected = massFluxes_ ? conservativeAdvection(c, i, j, k, dt) : u0;
             for (int d = 0; d < 3; ++d) {
@@ -526,6 +555,11 @@ void FluidSolver::project(double dt, StepReport& r) {
         });
     }
     u_.fillGhosts(opt_.boundaries);
+    if (opt_.momentumBudget) {
+        const Vec3 m = momentum();
+        budget_.surface += m - budgetMark_;
+        budgetMark_ = m;
+    }
 
     const std::size_t N = grid_.cells();
     system_.resize(N);
@@ -568,6 +602,11 @@ void FluidSolver::project(double dt, StepReport& r) {
         });
     }
     u_.fillGhosts(opt_.boundaries);
+    if (opt_.momentumBudget) {
+        const Vec3 m = momentum();
+        budget_.pressure += m - budgetMark_;
+        budgetMark_ = m;
+    }
 }
 
 Vec3 FluidSolver::gradAlpha(int i, int j, int k) const {
@@ -609,12 +648,33 @@ double FluidSolver::liquidVolume() const {
 }
 
 Vec3 FluidSolver::momentum() const {
+    return momentumOf(u_, rho_);
+}
+
+Vec3 FluidSolver::momentumOf(const FaceVelocity& v, const std::vector<double>& rho) const {
     Vec3 m;
-    for (int c = 0; c < 3; ++c)
-        forFaces<false>(u_.c[c], c, periodic_[c], [&](int i, int j, int k) {
-            m[c] += faceDensity(c, i, j, k) * u_.c[c](i, j, k);
+    for (int c = 0; c < 3; ++c) {
+        const int* e = unitOffset[c];
+        forFaces<false>(v.c[c], c, periodic_[c], [&](int i, int j, int k) {
+            const double rhoF =
+                0.5 * (rho[cell(i, j, k)] + rho[cell(i - e[0], j - e[1], k - e[2])]);
+            m[c] += rhoF * v.c[c](i, j, k);
         });
+    }
     return m * grid_.cellVolume();
+}
+
+Vec3 FluidSolver::forceImpulse(double dt) const {
+    Vec3 f;
+    for (int c = 0; c < 3; ++c) {
+        const int* e = unitOffset[c];
+        forFaces<false>(u_.c[c], c, periodic_[c], [&](int i, int j, int k) {
+            const std::size_t cR = cell(i, j, k), cL = cell(i - e[0], j - e[1], k - e[2]);
+            f[c] += forceScale(dt) * 0.5 * (force_[cR][c] + force_[cL][c]) +
+                    faceDensity(c, i, j, k) * props_.gravity[c];
+        });
+    }
+    return f * (dt * grid_.cellVolume());
 }
 
 Vec3 FluidSolver::liquidCentre() const {

@@ -65,6 +65,23 @@ struct FluidOptions {
     // solve per component.
     bool coupledViscosity = false;
     bool advectInterface = true;
+    // Keep the momentum budget below (a diagnostic: six extra sums over the faces per step).
+    bool momentumBudget = false;
+};
+
+// Where the fluid's momentum Σ ρ_f u_f ΔV changed, summed over the steps (kg m/s). The terms
+// add up to the change exactly. In a closed box only the walls should change the total of
+// fluid and particles: the force term is the particles' reaction (minus their coupling
+// impulse, one step late), surface tension's is zero with its net force removed, and the
+// pressure term is the walls' push; the rest are the discretisation's own errors.
+struct MomentumBudget {
+    Vec3 outside;   // α changed between steps (evaporation): ρ_f changed under a fixed u
+    Vec3 interface; // the VoF moved the interface: ρ_f changed under a fixed u
+    Vec3 advection; // the predictor without its forces (and the explicit viscous cross terms)
+    Vec3 force;     // the volume force (the particles' reaction) and gravity
+    Vec3 viscous;   // the implicit viscous solve (the walls' shear)
+    Vec3 surface;   // surface tension
+    Vec3 pressure;  // the projection (the walls' pressure)
 };
 
 // What the time step was limited by, for the progress line.
@@ -121,6 +138,11 @@ class FluidSolver {
     // Volume force density f_c (N/m³) added to the momentum equation at every step until
     // changed: the coupling spreads particle reactions with it. Cell-centred, averaged to faces.
     std::vector<Vec3>& volumeForce() { return force_; }
+    // The length of step the force was meant for (0: any). The particles' reaction is handed
+    // over one step late; a step of another length applies it scaled by duration/Δt, so that
+    // the fluid receives the impulse the particles did (momentum conserved when Δt changes).
+    void setVolumeForceDuration(double seconds) { forceDuration_ = seconds; }
+    double volumeForceDuration() const { return forceDuration_; }
     // A linear drag f = b − K u (the particles' drag reaction: K = Σ w 6πηr/V, b = K v̄),
     // cell-centred and averaged to faces, taken implicitly in the momentum predictor,
     // u* = (uⁿ + Δt(a + b/ρ))/(1 + Δt K/ρ): at 0.1 Pa·s a particle's drag would relax the
@@ -147,6 +169,8 @@ class FluidSolver {
     double maxSpeed() const;       // m/s, max over faces of |u_c|
     double interfaceArea() const;  // m², Σ of the PLIC polygon areas
     double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
+    // Kept only with FluidOptions::momentumBudget.
+    const MomentumBudget& momentumBudget() const { return budget_; }
 
   private:
     double densityOf(double alpha) const; // ρ_l α + ρ_g (1 − α), α clamped to [0, 1]
@@ -163,6 +187,9 @@ class FluidSolver {
     double dotActive(const FaceVelocity& a, const FaceVelocity& b) const;
     void project(double dt, StepReport& r);
     double faceDensity(int c, int i, int j, int k) const;
+    // Σ ρ_f v_f ΔV with ρ_f the face mean of the cell densities rho.
+    Vec3 momentumOf(const FaceVelocity& v, const std::vector<double>& rho) const;
+    Vec3 forceImpulse(double dt) const; // Δt Σ (f_f + ρ_f g) ΔV over the active faces
     // Cell index that wraps periodic axes and clamps at walls (one cell out at most).
     std::size_t cell(int i, int j, int k) const {
         return grid_.index(wrap(0, i, grid_.nx), wrap(1, j, grid_.ny), wrap(2, k, grid_.nz));
@@ -187,6 +214,8 @@ class FluidSolver {
     std::vector<std::uint8_t> hasKappa_;
     CurvatureStats curvatureStats_;
     std::vector<Vec3> force_;
+    double forceDuration_ = 0;
+    double forceScale(double dt) const { return forceDuration_ > 0 ? forceDuration_ / dt : 1.0; }
     std::vector<double> dragK_;
     std::vector<Vec3> dragB_;
     VofAdvection vof_;
@@ -196,6 +225,8 @@ class FluidSolver {
     std::vector<double> rhs_, x_;
     double time_ = 0;
     long steps_ = 0;
+    MomentumBudget budget_;
+    Vec3 budgetMark_; // the momentum where the last budget term ended
 };
 
 } // namespace granula
