@@ -69,8 +69,8 @@ void declareFluidKeys(Schema& s) {
     s.boolean("solver.advect_momentum", "include u.grad(u)").defaultsTo(true);
     s.boolean("solver.conservative_momentum",
               "advect rho u with the VoF's mass fluxes (conserves momentum across the interface; "
-              "docs/VALIDATION.md)")
-        .defaultsTo(false);
+              "false: u.grad(u), which lets a drying drop drift; docs/VALIDATION.md)")
+        .defaultsTo(true);
     s.boolean("output.momentum_budget",
               "write momentum_budget.csv: where the momentum of fluid and particles changes, "
               "term by term (a diagnostic; docs/VALIDATION.md)")

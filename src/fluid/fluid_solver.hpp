@@ -57,9 +57,9 @@ struct FluidOptions {
     bool conserveSurfaceMomentum = true;
     bool advectMomentum = true;
     // Momentum advected in conservative form, ρu with the mass fluxes of the VoF advection
-    // (see step 2 above); false (the validated default, for now): u·∇u per unit mass, which
-    // does not conserve momentum where the interface crosses a face (docs/VALIDATION.md).
-    bool conservativeMomentum = false;
+    // (see step 2 above); false: u·∇u per unit mass, which does not conserve momentum where
+    // the interface crosses a face, and lets a drying drop drift (docs/VALIDATION.md).
+    bool conservativeMomentum = true;
     // Viscosity fully implicit (all of ∇·(η(∇u + ∇uᵀ)), the three components coupled, one CG
     // solve); false (the validated default): the cross terms ∂_d(η ∂_c u_d) explicit and one
     // solve per component.
