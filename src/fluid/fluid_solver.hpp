@@ -77,7 +77,8 @@ struct FluidOptions {
 struct MomentumBudget {
     Vec3 outside;   // α changed between steps (evaporation): ρ_f changed under a fixed u
     Vec3 interface; // the VoF moved the interface: ρ_f changed under a fixed u
-    Vec3 advection; // the predictor without its forces (and the explicit viscous cross terms)
+    Vec3 advection; // the predictor without its forces (and the explicit viscous cross terms,
+                    // and with drag on the drag's implicit reaction)
     Vec3 force;     // the volume force (the particles' reaction) and gravity
     Vec3 viscous;   // the implicit viscous solve (the walls' shear)
     Vec3 surface;   // surface tension
