@@ -98,18 +98,22 @@ TimeStepLimits FluidSolver::timeStepLimits() const {
     // The volume force (the particles' reaction) is explicit: the velocity it adds within
     // the step counts against the CFL number too, (u + a Δt) Δt ≤ C Δx, with a the largest
     // acceleration |f|/ρ of a cell. Without a force this is C Δx/u. With a duration τ the
-    // force adds the fixed kick a τ whatever the step: (u + a τ) Δt ≤ C Δx.
+    // force adds the fixed kick a τ whatever the step, so (u + a τ) Δt ≤ C Δx as well. The
+    // first bound stays: without it a step after a short one may grow to the capillary limit
+    // while the thin liquid is still being pushed that hard, and the base case on two
+    // threads blew up that way near dryness (docs/VALIDATION.md).
     double amax = 0;
     for (std::size_t c = 0; c < force_.size(); ++c)
         if (const double f2 = dot(force_[c], force_[c]); f2 > 0)
             amax = std::max(amax, std::sqrt(f2) / rho_[c]);
     const double cdx = opt_.cfl * grid_.dx;
-    if (amax > 0 && forceDuration_ > 0)
-        l.advective = cdx / (umax + amax * forceDuration_);
-    else if (amax > 0)
+    if (amax > 0) {
         l.advective = 2 * cdx / (umax + std::sqrt(umax * umax + 4 * amax * cdx));
-    else
+        if (forceDuration_ > 0)
+            l.advective = std::min(l.advective, cdx / (umax + amax * forceDuration_));
+    } else {
         l.advective = umax > 0 ? cdx / umax : inf;
+    }
     const double rhoBar = 0.5 * (props_.liquidDensity + props_.gasDensity);
     const double dx = grid_.dx;
     l.capillary =
