@@ -7,11 +7,12 @@
 // One step (first order in time, Chorin projection):
 //   1. α advected geometrically (VofAdvection) with uⁿ; ρ, η and κ (height functions) updated;
 //   2. u* = uⁿ + Δt [−uⁿ·∇uⁿ + g + f_c/ρ + (explicit cross viscous terms)/ρ], upwind advection,
-//      and a linear drag b − K u* implicit where one is set. Option conservativeMomentum:
-//      ρ̃ u = ρⁿ_f uⁿ − Σ m u_upwind over the six faces of the face's control volume, with the
-//      masses m that cross them averaged from the VoF's liquid fluxes of the two cells, so that
-//      ρ̃ = ρⁿ_f − Σ m equals the new face density: the momentum the interface carries across a
-//      face goes with it (a first-order, mass-consistent transport);
+//      and a linear drag b − K u* implicit where one is set. With conservativeMomentum (the
+//      default) ρu is advected instead: ρ̃ u = ρⁿ_f uⁿ − Σ m u_upwind over the six faces of
+//      the face's control volume, with the masses m that cross them averaged from the VoF's
+//      liquid fluxes of the two cells, so that ρ̃ = ρⁿ_f − Σ m equals the new face density:
+//      the momentum the interface carries across a face goes with it (first order, upwind,
+//      mass-consistent);
 //   3. implicit viscosity (2η ∂_c u_c along its own axis at cell centres, η_e ∂_d u_c across at
 //      edges, η_e the mean of the 4 cells, which the explicit cross terms η_e ∂_c u_d share), one
 //      SPD Helmholtz solve per component (diagonally preconditioned CG): unconditionally stable
