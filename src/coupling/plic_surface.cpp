@@ -56,6 +56,7 @@ void PlicSurface::update(const Grid& g, const std::vector<double>& alpha,
     planeOf_.assign(g.cells(), -1);
     planes_.clear();
     planeCellOrigin_.clear();
+    planeCell_.clear();
     heightFunctionCells_ = 0;
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
@@ -67,6 +68,7 @@ void PlicSurface::update(const Grid& g, const std::vector<double>& alpha,
                 planeOf_[g.index(i, j, k)] = int(planes_.size());
                 planes_.push_back(planeForFraction(n, alpha[g.index(i, j, k)], o, g.dx));
                 planeCellOrigin_.push_back(o);
+                planeCell_.push_back({double(i), double(j), double(k)});
                 heightFunctionCells_ += hf;
             }
     nearest_.assign(g.cells(), -1);
@@ -161,31 +163,15 @@ void PlicSurface::sampleBlock(const Vec3* x, const double* r, std::size_t count,
     }
     constexpr std::size_t capacity = SampleBlock::capacity;
     // The steps of sample(), each for the whole block: the nearest plane, the distance to it,
-    // the plane at its foot point; the rare longer walks and large particles one at a time.
-    // Cells are found axis by axis as vector loops (the same operations as cellOf()): the
-    // particles' own, then those of their foot points (px, py, pz).
+    // whether the foot point lies in that plane's own cell; the rest (a hop to another plane,
+    // large particles) one at a time. The own-cell test compares the foot's grid coordinates
+    // with the cell's, the same truncation cellOf() makes, so it is cellOf(foot) == that cell
+    // without forming a cell index or loading planeOf_.
     double px[capacity], py[capacity], pz[capacity];
     std::int32_t cell[capacity]; // update() keeps the cell count below 2^31
     const double inv = 1.0 / g.dx;
     const std::int32_t stride[3] = {1, g.nx, g.nx * g.ny};
-    // inside: the point lies in the box (its cell is not a clamped one).
-    double inside[capacity];
-    auto footCells = [&] {
-        const double* q[3] = {px, py, pz};
-        const int n[3] = {g.nx, g.ny, g.nz};
-        std::fill(cell, cell + count, 0);
-        std::fill(inside, inside + count, 1.0);
-        for (int c = 0; c < 3; ++c) {
-            const double o = g.origin[c], last = double(n[c] - 1), end = double(n[c]);
-            const double* qc = q[c];
-            for (std::size_t i = 0; i < count; ++i) {
-                const double u = (qc[i] - o) * inv;
-                cell[i] += std::int32_t(std::clamp(u, 0.0, last)) * stride[c];
-                inside[i] = u >= 0.0 && u < end ? inside[i] : 0.0;
-            }
-        }
-    };
-    // The particles' own cells, straight from their positions.
+    // The particles' own cells, straight from their positions (the operations of cellOf()).
     constexpr double Vec3::*component[3] = {&Vec3::x, &Vec3::y, &Vec3::z};
     const int dims[3] = {g.nx, g.ny, g.nz};
     std::fill(cell, cell + count, 0);
@@ -198,57 +184,74 @@ void PlicSurface::sampleBlock(const Vec3* x, const double* r, std::size_t count,
     int plane[capacity];
     for (std::size_t i = 0; i < count; ++i) plane[i] = nearest_[cell[i]];
     const double reach = (kNearReach - 0.5) * g.dx;
+    const Vec3 o = g.origin;
+    // Per particle: settled (the nearest plane's answer stands, or there is no plane) or not
+    // (a hop to another plane, or a particle too large for the walk). Bitwise & and |, not &&
+    // and ||: branches would keep these loops from running as vector instructions.
+    double settled[capacity];
+    // The nearest planes gathered into local arrays first: the compiler cannot tell a gather
+    // from planes_ apart from the stores into out, and would leave the loop scalar.
+    double nx[capacity], ny[capacity], nz[capacity], offset[capacity];
+    double ci[capacity], cj[capacity], ck[capacity];
     for (std::size_t i = 0; i < count; ++i) {
-        const int p = plane[i];
-        // The foot point on the nearest plane (x itself where there is none).
-        const InterfacePlane& pl = planes_[std::size_t(std::max(p, 0))];
-        const double hp = p < 0 ? 0.0 : signedDistance(pl, x[i]);
-        // The answer if the walk ends here (the common case): kept where it does.
-        out.h[i] = hp;
-        out.nx[i] = pl.normal.x, out.ny[i] = pl.normal.y, out.nz[i] = pl.normal.z;
-        px[i] = x[i].x - hp * pl.normal.x;
-        py[i] = x[i].y - hp * pl.normal.y;
-        pz[i] = x[i].z - hp * pl.normal.z;
-        // Far beyond the nearest plane: no force, whichever plane the walk would end on.
-        if (p >= 0 && r[i] <= reach && !wantLiquidFraction && std::abs(hp) > r[i] + g.dx)
-            plane[i] = -1;
+        const std::size_t q = std::size_t(std::max(plane[i], 0)); // plane 0 where there is none
+        const InterfacePlane& pl = planes_[q];
+        const PlaneCell& pc = planeCell_[q];
+        nx[i] = pl.normal.x, ny[i] = pl.normal.y, nz[i] = pl.normal.z, offset[i] = pl.offset;
+        ci[i] = pc.i, cj[i] = pc.j, ck[i] = pc.k;
     }
-    footCells();
     for (std::size_t i = 0; i < count; ++i) {
-        const int foot = planeOf_[std::size_t(cell[i])];
+        const bool has = plane[i] >= 0;
+        // The foot point on the nearest plane (x itself where there is none); signedDistance()
+        // written out.
+        const double d = nx[i] * x[i].x + ny[i] * x[i].y + nz[i] * x[i].z - offset[i];
+        const double hp = has ? d : 0.0;
+        px[i] = x[i].x - hp * nx[i];
+        py[i] = x[i].y - hp * ny[i];
+        pz[i] = x[i].z - hp * nz[i];
+        const double ux = (px[i] - o.x) * inv, uy = (py[i] - o.y) * inv, uz = (pz[i] - o.z) * inv;
+        const bool own = (ux >= ci[i]) & (ux < ci[i] + 1.0) & (uy >= cj[i]) & (uy < cj[i] + 1.0) &
+                         (uz >= ck[i]) & (uz < ck[i] + 1.0);
+        const bool small = r[i] <= reach;
+        // Far beyond the nearest plane: no force, whichever plane the walk would end on.
+        const bool far = !wantLiquidFraction & (std::abs(hp) > r[i] + g.dx);
+        const bool hit = has & own & !far;
+        const bool kept = small & hit;
+        settled[i] = (small & (!has | far | own)) ? 1.0 : 0.0;
+        out.surface[i] = kept ? 1.0 : 0.0;
+        out.h[i] = kept ? hp : 0.0;
+        out.nx[i] = kept ? nx[i] : 0.0;
+        out.ny[i] = kept ? ny[i] : 0.0;
+        out.nz[i] = kept ? nz[i] : 0.0;
+        out.curvature[i] = 0.0;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        if (settled[i] != 0.0) continue;
         if (r[i] > reach) { // sample() searches for these
             out.set(i, sample(x[i], r[i], wantLiquidFraction));
             continue;
         }
+        // The foot lies in another cell, or outside the box (its clamped cell may be p's own).
         int p = plane[i];
-        if (p < 0) {
-            none(i);
-            continue;
-        }
-        const double kappa = curvature_ ? interpolate(g, *curvature_, x[i]) : 0.0;
-        if (foot == p && inside[i] != 0.0) { // a foot in p's own cell inside the box is in it
-            out.surface[i] = 1.0;
-            out.curvature[i] = kappa;
-            continue;
-        }
-        double hi = out.h[i];
-        if (foot >= 0) { // the walk goes on from the foot's plane
+        double hi = signedDistance(planes_[std::size_t(p)], x[i]);
+        const int foot = planeOf_[cellOf(Vec3(px[i], py[i], pz[i]))];
+        if (foot >= 0 && foot != p) { // the walk goes on from the foot's plane
             p = foot;
             hi = signedDistance(planes_[std::size_t(p)], x[i]);
             p = walk(x[i], p, hi, 1);
         } else if (!footInCell(x[i], hi, p)) {
             p = -1;
         }
-        if (p < 0) {
-            none(i);
-            continue;
-        }
+        if (p < 0) continue; // none: as set above
         const Vec3& n = planes_[std::size_t(p)].normal;
         out.surface[i] = 1.0;
         out.h[i] = hi;
         out.nx[i] = n.x, out.ny[i] = n.y, out.nz[i] = n.z;
-        out.curvature[i] = kappa;
     }
+    if (curvature_)
+        for (std::size_t i = 0; i < count; ++i)
+            if (out.surface[i] != 0.0 && r[i] <= reach)
+                out.curvature[i] = interpolate(g, *curvature_, x[i]);
 }
 
 // Particles larger than the walk serves: every interface cell within reach is tried.

@@ -55,6 +55,10 @@ class PlicSurface {
     std::vector<int> planeOf_; // per cell: index into planes_, -1 if none
     std::vector<InterfacePlane> planes_;
     std::vector<Vec3> planeCellOrigin_;
+    struct PlaneCell {
+        double i, j, k; // grid coordinates of the plane's cell
+    };
+    std::vector<PlaneCell> planeCell_;
     // Per cell: the plane of the nearest interface cell within kNearReach cells, -1 if none;
     // where the walk from it to the foot point's cell starts.
     std::vector<int> nearest_;
