@@ -22,9 +22,11 @@ namespace granula {
 std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
     std::vector<Check> checks;
     // R in cells; the box leaves 1/3 R of gas to the walls (ρ_g/ρ_l = 1e-3: the confinement
-    // changes ω by ~(ρ_g/ρ_l)(R/wall)^5, negligible).
-    const int Rc = o.reduced ? 8 : 12;
-    const int n = o.reduced ? 22 : 32;
+    // changes ω by ~(ρ_g/ρ_l)(R/wall)^5, negligible). R = 20: the damping needs it. At R = 8
+    // the oscillation grows, at 12 it damps at a third of Lamb's rate, at 16 within 7 to 20 %
+    // depending on where the drop sits in its cell, at 20 within 2 to 7 % (docs/VALIDATION.md).
+    const int Rc = o.reduced ? 8 : 20;
+    const int n = o.reduced ? 22 : 54;
     const double R = 0.5e-3, dx = R / Rc, eps = 0.05, periods = o.reduced ? 1.2 : 3.6;
     FluidProperties f;
     f.liquidDensity = 1000, f.gasDensity = 1.0;
