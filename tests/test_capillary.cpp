@@ -406,6 +406,33 @@ TEST(PlicSurface, BlockSamplesAreThePointSamplesBitForBit) {
         EXPECT_GE(expectBlockMatchesPoints(a, sc, wantFraction), 25);
 }
 
+TEST(PlicSurface, BlockSamplesMatchThePointSamplesAtTheBoxEdges) {
+    // A tilted plane across the whole box has planes in the edge cells. Points near the plane
+    // beyond the box's sides have feet outside the box whose clamped cell is an edge plane's
+    // own: the block's own-cell test must send them to the same answer as sample().
+    const FlatField f = flatField(30.0, 5.37 * kCapillaryGridSpacing);
+    BlockScene sc;
+    sc.g = f.g;
+    sc.alpha = f.alpha;
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> side(-1.5, 11.5), off(-0.9, 0.9);
+    const Vec3 t = cross(f.n, Vec3(0, 1, 0));
+    for (std::size_t i = 0; i < SampleBlock::capacity; ++i) {
+        const Vec3 lateral =
+            (side(rng) - 5.3) * f.g.dx * t + (side(rng) - 5.6) * f.g.dx * Vec3(0, 1, 0);
+        sc.x.push_back(f.point + off(rng) * r * f.n + lateral);
+    }
+    sc.rad.assign(sc.x.size(), r);
+    PlicSurface p;
+    p.update(sc.g, sc.alpha);
+    int outside = 0;
+    for (const Vec3& x : sc.x)
+        for (int c = 0; c < 3; ++c) outside += x[c] < 0.0 || x[c] > sc.g.nx * sc.g.dx ? 1 : 0;
+    EXPECT_GT(outside, 10);
+    for (const bool wantFraction : {true, false})
+        EXPECT_GE(expectBlockMatchesPoints(p, sc, wantFraction), 30);
+}
+
 TEST(PlicSurface, ExactDistanceToAlignedAndTiltedPlanes) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-0.95, 0.95), lat(-0.5, 0.5);
