@@ -13,6 +13,7 @@
 #include "fluid/plic.hpp"
 #include "fluid/shapes.hpp"
 #include "io/plot.hpp"
+#include "io/progress.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -109,12 +110,15 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
         const Vec3 centre(0.5 * box, 0.5 * box, 0.5 * box);
         s.setSphere(centre, R0, 16);
         const double V0 = s.liquidVolume(), window = 0.01;
+        Progress progress(window);
         while (s.time() < window * (1 - 1e-12)) {
             const double dt = std::min(s.stableTimeStep(), window - s.time());
             applyEvaporation(g, s.alphaMutable(), s.curvature(), s.hasCurvature(), ep, dt);
             s.alphaChangedBeforeStep();
             s.step(dt);
+            progress.update(s.time(), fmt::format("30^3 with flow, step {}", s.steps()));
         }
+        progress.finish();
         const double V1 = s.liquidVolume();
         const double Rm = std::cbrt(3 * 0.5 * (V0 + V1) / (4 * std::numbers::pi));
         const double rate = (V0 - V1) / window;

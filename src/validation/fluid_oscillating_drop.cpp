@@ -8,6 +8,7 @@
 #include "fluid/fluid_solver.hpp"
 #include "fluid/shapes.hpp"
 #include "io/plot.hpp"
+#include "io/progress.hpp"
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
@@ -79,12 +80,15 @@ std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
     };
     writeEnergy();
     const auto t0 = std::chrono::steady_clock::now();
+    Progress progress(endTime);
     while (s.time() < endTime) {
         s.step(s.stableTimeStep());
+        progress.update(s.time(), fmt::format("step {}", s.steps()));
         t.push_back(s.time());
         M.push_back(moment());
         writeEnergy();
     }
+    progress.finish();
     energy.close();
     {
         const EnergyBudget& b = s.energyBudget();

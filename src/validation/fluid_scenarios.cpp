@@ -1,6 +1,10 @@
 // Fluid validation scenarios (see fluid_scenarios.hpp).
 #include "validation/fluid_scenarios.hpp"
 
+#include "io/progress.hpp"
+
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -36,9 +40,11 @@ StaticDropResult runStaticDrop(const StaticDropConfig& c) {
     const auto start = std::chrono::steady_clock::now();
     const double every = c.endTime / c.samples;
     double next = every;
+    Progress progress(c.endTime);
     while (s.time() < c.endTime * (1 - 1e-12)) {
         const double dt = std::min(s.stableTimeStep(), c.endTime - s.time());
         s.step(dt);
+        progress.update(s.time(), fmt::format("{}^3, step {}", c.cells, s.steps()));
         r.volumeDrift = std::max(r.volumeDrift, std::abs(s.liquidVolume() / v0 - 1));
         if (s.time() >= next * (1 - 1e-9) || s.time() >= c.endTime * (1 - 1e-12)) {
             r.time.push_back(s.time());
@@ -49,6 +55,7 @@ StaticDropResult runStaticDrop(const StaticDropConfig& c) {
         }
         r.dt = dt;
     }
+    progress.finish();
     r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.steps = s.steps();
     r.cellStepsPerSecond = double(g.cells()) * r.steps / r.wallSeconds;
