@@ -335,6 +335,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                "(output, checks) {:.1f} s\n",
                tm.fluid, tm.dem - tm.coupling, tm.coupling, tm.transfer, tm.evaporation,
                wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
+    if (tm.steps > 0)
+        fmt::print("  in the fluid: viscous solves {:.1f} s ({:.1f} iterations per step, three "
+                   "components), pressure solve {:.1f} s ({:.1f} iterations per step)\n",
+                   tm.viscousSolves, double(tm.viscousIterations) / tm.steps, tm.pressureSolve,
+                   double(tm.pressureIterations) / tm.steps);
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
                            RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c)});

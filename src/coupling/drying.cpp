@@ -111,6 +111,11 @@ DryingStepReport DryingRun::step(double maxDt) {
     r.fluid = fluid_->step(r.dt);
     if (budget) particleMomentum_.centreShiftFlow += fluid_->liquidCentre() - centre;
     timing_.fluid += seconds(t0);
+    ++timing_.steps;
+    timing_.viscousSolves += r.fluid.viscousSeconds;
+    timing_.pressureSolve += r.fluid.pressureSeconds;
+    timing_.viscousIterations += r.fluid.viscousIterations;
+    timing_.pressureIterations += r.fluid.pressureIterations;
     t0 = std::chrono::steady_clock::now();
     // 4. fluid -> particles
     updateSurface();

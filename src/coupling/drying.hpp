@@ -88,6 +88,8 @@ class DryingRun {
     // Wall seconds spent so far in each part of the step (the coupling is inside the DEM).
     struct Timing {
         double evaporation = 0, fluid = 0, dem = 0, coupling = 0, transfer = 0;
+        double viscousSolves = 0, pressureSolve = 0; // inside `fluid`
+        long long steps = 0, viscousIterations = 0, pressureIterations = 0;
     };
     const Timing& timing() const { return timing_; }
     void setInitialLiquidVolume(double v) { initialVolume_ = v; } // restart

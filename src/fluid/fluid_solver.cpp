@@ -5,6 +5,7 @@
 #include "fluid/shapes.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -157,10 +158,12 @@ StepReport FluidSolver::step(double dt) {
         budgetMark_ += f;
         book(&MomentumBudget::advection, &EnergyBudget::advection, work_, rho_);
     }
+    auto t0 = std::chrono::steady_clock::now();
     if (opt_.coupledViscosity && viscousSolver_[0])
         coupledImplicitViscosity(dt, r);
     else
         implicitViscosity(dt, r);
+    r.viscousSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (budget) book(&MomentumBudget::viscous, &EnergyBudget::viscous, u_, rho_);
     project(dt, r);
     time_ += dt;
@@ -588,7 +591,10 @@ void FluidSolver::project(double dt, StepReport& r) {
     // Walls and periodic sides leave p defined up to a constant: pin cell 0 (the right-hand
     // side sums to zero, so this changes nothing else).
     system_.diag[0] += betaMax;
+    const auto t0 = std::chrono::steady_clock::now();
     const SolveStats st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
+    r.pressureSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.pressureIterations = st.iterations;
     r.pressureResidual = st.relativeResidual;
     for (int c = 0; c < 3; ++c) {

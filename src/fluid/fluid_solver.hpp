@@ -105,6 +105,7 @@ struct StepReport {
     int pressureIterations = 0;
     double pressureResidual = 0;
     int viscousIterations = 0;
+    double pressureSeconds = 0, viscousSeconds = 0; // wall time inside the two solves
     VofAdvectionStats vof;
     CurvatureStats curvature;
 };
