@@ -83,6 +83,41 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
     EXPECT_NEAR(b.packing, a.packing, 0.05 * a.packing);
 }
 
+// Without drag the DEM sub-steps run beside the pressure solve, on the second thread: they
+// read the advected interface and not the velocity the projection writes. The tiny drop is
+// below every threading threshold, so run after the fluid step on two threads everything is
+// serial and the history must be the same to the bit; a sub-step reading a field the
+// projection changes would make it differ.
+TEST(Drying, DemBesideThePressureSolveGivesTheSequentialHistory) {
+    omp_set_num_threads(2);
+    auto history = [](bool beside) {
+        Schema s;
+        declareCommonKeys(s);
+        declareDryingKeys(s);
+        const Case c = parseCase(tinyDrop(), "tiny_drop.toml", s);
+        DryingSetup setup = buildDrying(c);
+        DryingRun& run = *setup.run;
+        run.setDemBesidePressure(beside);
+        for (int n = 0; n < 120; ++n) run.step(1e9);
+        std::vector<double> h;
+        const Particles& p = run.dem().particles();
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (int k = 0; k < 3; ++k)
+                h.push_back(p.position[i][k]), h.push_back(p.velocity[i][k]);
+        for (const Vec3& f : run.fluid().volumeForce())
+            for (int k = 0; k < 3; ++k) h.push_back(f[k]);
+        h.push_back(run.fluid().kineticEnergy());
+        h.push_back(run.liquidLeft());
+        return h;
+    };
+    const std::vector<double> beside = history(true), after = history(false);
+    omp_set_num_threads(1);
+    ASSERT_EQ(beside.size(), after.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < beside.size(); ++i) differ += beside[i] != after[i];
+    EXPECT_EQ(differ, 0u) << "of " << beside.size() << " values";
+}
+
 // The particles' reaction reaches the fluid one step late, on a step of another length: it must
 // still hand over the impulse the particles received, Σ F_n Δt_n, not Σ F_n Δt_{n+1}. With the
 // momentum budget on, the fluid's force term plus the particles' coupling impulse is then the

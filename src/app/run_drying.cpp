@@ -337,9 +337,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
     if (tm.steps > 0)
         fmt::print("  in the fluid: viscous solves {:.1f} s ({:.1f} iterations per step, three "
-                   "components), pressure solve {:.1f} s ({:.1f} iterations per step)\n",
+                   "components), pressure solve {:.1f} s ({:.1f} iterations per step){}\n",
                    tm.viscousSolves, double(tm.viscousIterations) / tm.steps, tm.pressureSolve,
-                   double(tm.pressureIterations) / tm.steps);
+                   double(tm.pressureIterations) / tm.steps,
+                   c.boolean("drag.enabled") ? "" : " beside the DEM sub-steps");
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
                            RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c)});

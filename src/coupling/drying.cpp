@@ -107,31 +107,40 @@ DryingStepReport DryingRun::step(double maxDt) {
     }
     timing_.evaporation += seconds(t0);
     t0 = std::chrono::steady_clock::now();
+    // 4.-5. fluid -> particles, then the DEM sub-steps with the coupling forces at every one.
+    // They read the interface, which the fluid step has advected before its projection, and
+    // the new velocity only through the drag: without drag they run beside the pressure
+    // solve (on the second thread), with it after the fluid step. Either way the particles
+    // see the same fields.
+    double particleSeconds = 0;
+    auto particleSteps = [&] {
+        const auto s0 = std::chrono::steady_clock::now();
+        updateSurface();
+        if (coupling_.params().drag) settleDrag();
+        timing_.transfer += seconds(s0);
+        const auto s1 = std::chrono::steady_clock::now();
+        std::fill(externalSum_.begin(), externalSum_.end(), Vec3{});
+        std::fill(dragSum_.begin(), dragSum_.end(), 0.0);
+        std::fill(dragVelocitySum_.begin(), dragVelocitySum_.end(), Vec3{});
+        std::fill(dragFluidSum_.begin(), dragFluidSum_.end(), Vec3{});
+        dem_->setDt(r.dt / r.substeps);
+        const Vec3 before = particlesMomentum();
+        for (int s = 0; s < r.substeps; ++s) dem_->step();
+        particleMomentum_.change += particlesMomentum() - before;
+        timing_.dem += seconds(s1);
+        particleSeconds = seconds(s0);
+    };
     // 3. the fluid step, with the reaction of the previous step's coupling forces
-    r.fluid = fluid_->step(r.dt);
+    const bool beside = demBesidePressure_ && !coupling_.params().drag;
+    r.fluid = beside ? fluid_->step(r.dt, particleSteps) : fluid_->step(r.dt);
     if (budget) particleMomentum_.centreShiftFlow += fluid_->liquidCentre() - centre;
-    timing_.fluid += seconds(t0);
+    timing_.fluid += seconds(t0) - (beside ? particleSeconds : 0.0);
     ++timing_.steps;
     timing_.viscousSolves += r.fluid.viscousSeconds;
     timing_.pressureSolve += r.fluid.pressureSeconds;
     timing_.viscousIterations += r.fluid.viscousIterations;
     timing_.pressureIterations += r.fluid.pressureIterations;
-    t0 = std::chrono::steady_clock::now();
-    // 4. fluid -> particles
-    updateSurface();
-    if (coupling_.params().drag) settleDrag();
-    timing_.transfer += seconds(t0);
-    t0 = std::chrono::steady_clock::now();
-    // 5. DEM sub-steps, coupling forces at every one
-    std::fill(externalSum_.begin(), externalSum_.end(), Vec3{});
-    std::fill(dragSum_.begin(), dragSum_.end(), 0.0);
-    std::fill(dragVelocitySum_.begin(), dragVelocitySum_.end(), Vec3{});
-    std::fill(dragFluidSum_.begin(), dragFluidSum_.end(), Vec3{});
-    dem_->setDt(r.dt / r.substeps);
-    const Vec3 before = particlesMomentum();
-    for (int s = 0; s < r.substeps; ++s) dem_->step();
-    particleMomentum_.change += particlesMomentum() - before;
-    timing_.dem += seconds(t0);
+    if (!beside) particleSteps();
     // 6. particles -> fluid: the mean over the sub-steps of each particle's force, spread
     // from where the particle ended the step. Within one fluid step a particle moves a tiny
     // fraction of a cell (~1e-4 Δx), so this is the sub-steps' own spreading to that

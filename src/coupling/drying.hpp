@@ -17,6 +17,11 @@
 //      implicit linear drag; after the next fluid step (at 4.) each particle is handed the
 //      difference between the velocity that drag acted on and the one the particle felt.
 //
+// Steps 4 and 5 read the advected alpha (and its curvature), which the projection leaves
+// alone, and the new velocity only for the drag. Without drag they therefore run beside the
+// fluid's pressure solve, on a second thread, rather than after it: hypre's solve is serial
+// and the second core would wait. The particles see the same fields either way.
+//
 // The alpha field carries the suspension (liquid and particles: alpha = 1 throughout the drop,
 // MODEL.md §2), so "liquid left" is the alpha volume over its initial value.
 #include "coupling/particle_surface_coupling.hpp"
@@ -93,6 +98,9 @@ class DryingRun {
     };
     const Timing& timing() const { return timing_; }
     void setInitialLiquidVolume(double v) { initialVolume_ = v; } // restart
+    // Without drag the DEM sub-steps run beside the fluid's pressure solve (step()); false
+    // runs them after the fluid step, for comparison: the results are the same.
+    void setDemBesidePressure(bool on) { demBesidePressure_ = on; }
 
   private:
     void couplingForces(Particles& p);
@@ -107,6 +115,7 @@ class DryingRun {
     EvaporationParams evap_;
     double demDt_;
     bool reactionToLiquid_;
+    bool demBesidePressure_ = true;
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;
     // Each particle's coupling force summed over the sub-steps (without the drag, where the

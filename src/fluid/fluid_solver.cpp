@@ -4,9 +4,12 @@
 #include "core/error.hpp"
 #include "fluid/shapes.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
 
@@ -125,7 +128,7 @@ TimeStepLimits FluidSolver::timeStepLimits() const {
     return l;
 }
 
-StepReport FluidSolver::step(double dt) {
+StepReport FluidSolver::step(double dt, const std::function<void()>& besidePressure) {
     StepReport r;
     if (!(dt > 0) || !std::isfinite(dt)) throw SimulationError("fluid time step must be positive");
     u_.fillGhosts(opt_.boundaries);
@@ -165,7 +168,7 @@ StepReport FluidSolver::step(double dt) {
         implicitViscosity(dt, r);
     r.viscousSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (budget) book(&MomentumBudget::viscous, &EnergyBudget::viscous, u_, rho_);
-    project(dt, r);
+    project(dt, r, besidePressure);
     time_ += dt;
     ++steps_;
     return r;
@@ -374,6 +377,7 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
         const SolveStats st = S.solve(system_, rhs_, x_, opt_.viscousTolerance);
         r.viscousIterations += st.iterations;
         FaceComponent& uc = u_.c[c];
+#pragma omp parallel for collapse(2) schedule(static) if (N > kParallelCells)
         for (int a2 = 0; a2 < m[2]; ++a2)
             for (int a1 = 0; a1 < m[1]; ++a1)
                 for (int a0 = 0; a0 < m[0]; ++a0) {
@@ -518,7 +522,7 @@ void FluidSolver::coupledImplicitViscosity(double dt, StepReport& r) {
     u_.fillGhosts(opt_.boundaries);
 }
 
-void FluidSolver::project(double dt, StepReport& r) {
+void FluidSolver::project(double dt, StepReport& r, const std::function<void()>& besidePressure) {
     const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
     const double dx = grid_.dx, sigma = props_.surfaceTension;
     // Surface tension on faces, σ κ_f (α_R − α_L)/Δx, scaled like the pressure gradient.
@@ -566,6 +570,8 @@ void FluidSolver::project(double dt, StepReport& r) {
     system_.resize(N);
     rhs_.resize(N);
     double betaMax = 0;
+#pragma omp parallel for collapse(2) schedule(static) reduction(max                                \
+                                                                : betaMax) if (N > kParallelCells)
     for (int k = 0; k < n[2]; ++k)
         for (int j = 0; j < n[1]; ++j)
             for (int i = 0; i < n[0]; ++i) {
@@ -591,10 +597,40 @@ void FluidSolver::project(double dt, StepReport& r) {
     // Walls and periodic sides leave p defined up to a constant: pin cell 0 (the right-hand
     // side sums to zero, so this changes nothing else).
     system_.diag[0] += betaMax;
-    const auto t0 = std::chrono::steady_clock::now();
-    const SolveStats st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
-    r.pressureSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    SolveStats st;
+    auto solvePressure = [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
+        r.pressureSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    if (besidePressure) {
+        // hypre makes MPI calls: the solve stays on the calling thread (thread 0 of the team).
+        // The other work runs on the team's last thread, with the remaining threads in a
+        // nested team for its own parallel loops (none on two threads); with one thread it
+        // runs after the solve.
+        std::exception_ptr failed[2];
+        const int threads = omp_get_max_threads(), levels = omp_get_max_active_levels();
+        if (threads > 2) omp_set_max_active_levels(std::max(levels, 2));
+#pragma omp parallel num_threads(std::min(threads, 2))
+        {
+            const int t = omp_get_thread_num();
+            try {
+                if (t == 0) solvePressure();
+                if (t == omp_get_num_threads() - 1) {
+                    if (t > 0) omp_set_num_threads(threads - 1);
+                    besidePressure();
+                }
+            } catch (...) {
+                failed[t] = std::current_exception();
+            }
+        }
+        omp_set_max_active_levels(levels);
+        for (const auto& e : failed)
+            if (e) std::rethrow_exception(e);
+    } else {
+        solvePressure();
+    }
     r.pressureIterations = st.iterations;
     r.pressureResidual = st.relativeResidual;
     for (int c = 0; c < 3; ++c) {

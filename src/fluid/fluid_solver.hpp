@@ -32,6 +32,7 @@
 #include "fluid/struct_solver.hpp"
 #include "fluid/vof_advection.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -126,7 +127,11 @@ class FluidSolver {
         if (!opt_.advectInterface) interfaceChanged();
     }
 
-    StepReport step(double dt);
+    // besidePressure: work that reads none of what the projection writes (u, p), run beside
+    // the pressure solve, on a second thread where there is one (hypre's solve is serial, so
+    // the second thread would wait; with one thread it runs after the solve). A drying step
+    // runs its DEM sub-steps there when they do not need the new velocity (no drag).
+    StepReport step(double dt, const std::function<void()>& besidePressure = {});
     TimeStepLimits timeStepLimits() const;
     double stableTimeStep() const { return timeStepLimits().stable(); }
 
@@ -202,7 +207,7 @@ class FluidSolver {
     // (A v)_f = ρ_f v_f/Δt − [∇·(η(∇v + ∇vᵀ))]_f on the active faces (fills v's ghosts).
     void applyViscous(double dt, FaceVelocity& v, FaceVelocity& out);
     double dotActive(const FaceVelocity& a, const FaceVelocity& b) const;
-    void project(double dt, StepReport& r);
+    void project(double dt, StepReport& r, const std::function<void()>& besidePressure);
     double faceDensity(int c, int i, int j, int k) const;
     // Σ ρ_f v_f ΔV with ρ_f the face mean of the cell densities rho.
     Vec3 momentumOf(const FaceVelocity& v, const std::vector<double>& rho) const;
