@@ -26,6 +26,14 @@ std::string tinyDrop() {
     return ss.str();
 }
 
+// A drying run of the case text (the tiny drop, or a variant of it).
+DryingSetup buildFromText(const std::string& text) {
+    Schema s;
+    declareCommonKeys(s);
+    declareDryingKeys(s);
+    return buildDrying(parseCase(text, "tiny_drop.toml", s));
+}
+
 struct Outcome {
     double liquidLeft, packing, time;
     std::size_t strays;
@@ -35,11 +43,7 @@ struct Outcome {
 
 Outcome dryTinyDrop(int threads) {
     omp_set_num_threads(threads);
-    Schema s;
-    declareCommonKeys(s);
-    declareDryingKeys(s);
-    const Case c = parseCase(tinyDrop(), "tiny_drop.toml", s);
-    DryingSetup setup = buildDrying(c);
+    DryingSetup setup = buildFromText(tinyDrop());
     DryingRun& run = *setup.run;
     Outcome o{};
     double scale = 0;
@@ -91,11 +95,7 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
 TEST(Drying, DemBesideThePressureSolveGivesTheSequentialHistory) {
     omp_set_num_threads(2);
     auto history = [](bool beside) {
-        Schema s;
-        declareCommonKeys(s);
-        declareDryingKeys(s);
-        const Case c = parseCase(tinyDrop(), "tiny_drop.toml", s);
-        DryingSetup setup = buildDrying(c);
+        DryingSetup setup = buildFromText(tinyDrop());
         DryingRun& run = *setup.run;
         run.setDemBesidePressure(beside);
         for (int n = 0; n < 120; ++n) run.step(1e9);
@@ -124,13 +124,9 @@ TEST(Drying, DemBesideThePressureSolveGivesTheSequentialHistory) {
 // last step's impulse alone (not yet handed over), to round-off, however much Δt varied; and
 // the budget's terms add up to the fluid's momentum change.
 TEST(Drying, ReactionHandsOverTheParticlesImpulseWhenTheStepChanges) {
-    Schema s;
-    declareCommonKeys(s);
-    declareDryingKeys(s);
     std::string text = tinyDrop();
     text.replace(text.find("[output]"), 8, "[output]\nmomentum_budget = true");
-    const Case c = parseCase(text, "tiny_drop.toml", s);
-    DryingSetup setup = buildDrying(c);
+    DryingSetup setup = buildFromText(text);
     DryingRun& run = *setup.run;
     const Vec3 start = run.fluid().momentum();
     const double startEnergy = run.fluid().kineticEnergy();
@@ -175,16 +171,12 @@ TEST(Drying, ReactionHandsOverTheParticlesImpulseWhenTheStepChanges) {
 // weights its reaction is spread with).
 TEST(Drying, DragHandsOverItsMomentumExactly) {
     for (const char* weights : {"liquid", "trilinear"}) {
-        Schema s;
-        declareCommonKeys(s);
-        declareDryingKeys(s);
         std::string text = tinyDrop();
         text.replace(text.find("[output]"), 8, "[output]\nmomentum_budget = true");
         text += "[drag]\nenabled = true\n[coupling]\nreaction_weights = \"" + std::string(weights) +
                 "\"\n";
         text.replace(text.find("liquid_viscosity = 0.1"), 22, "liquid_viscosity = 1e-3");
-        const Case c = parseCase(text, "tiny_drop.toml", s);
-        DryingSetup setup = buildDrying(c);
+        DryingSetup setup = buildFromText(text);
         DryingRun& run = *setup.run;
         double dtMin = 1e9, dtMax = 0, impulseScale = 0;
         for (int n = 0; n < 150; ++n) {
