@@ -168,9 +168,10 @@ StepReport FluidSolver::step(double dt, const std::function<void()>& besidePress
         implicitViscosity(dt, r);
     r.viscousSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (budget) book(&MomentumBudget::viscous, &EnergyBudget::viscous, u_, rho_);
-    project(dt, r, besidePressure);
+    const std::exception_ptr besideFailed = project(dt, r, besidePressure);
     time_ += dt;
     ++steps_;
+    if (besideFailed) std::rethrow_exception(besideFailed);
     return r;
 }
 
@@ -522,7 +523,8 @@ void FluidSolver::coupledImplicitViscosity(double dt, StepReport& r) {
     u_.fillGhosts(opt_.boundaries);
 }
 
-void FluidSolver::project(double dt, StepReport& r, const std::function<void()>& besidePressure) {
+std::exception_ptr FluidSolver::project(double dt, StepReport& r,
+                                        const std::function<void()>& besidePressure) {
     const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
     const double dx = grid_.dx, sigma = props_.surfaceTension;
     // Surface tension on faces, σ κ_f (α_R − α_L)/Δx, scaled like the pressure gradient.
@@ -598,6 +600,7 @@ void FluidSolver::project(double dt, StepReport& r, const std::function<void()>&
     // side sums to zero, so this changes nothing else).
     system_.diag[0] += betaMax;
     SolveStats st;
+    std::exception_ptr besideFailed;
     auto solvePressure = [&] {
         const auto t0 = std::chrono::steady_clock::now();
         st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
@@ -609,25 +612,31 @@ void FluidSolver::project(double dt, StepReport& r, const std::function<void()>&
         // The other work runs on the team's last thread, with the remaining threads in a
         // nested team for its own parallel loops (none on two threads); with one thread it
         // runs after the solve.
-        std::exception_ptr failed[2];
+        std::exception_ptr pressureFailed;
         const int threads = omp_get_max_threads(), levels = omp_get_max_active_levels();
         if (threads > 2) omp_set_max_active_levels(std::max(levels, 2));
 #pragma omp parallel num_threads(std::min(threads, 2))
         {
             const int t = omp_get_thread_num();
-            try {
-                if (t == 0) solvePressure();
-                if (t == omp_get_num_threads() - 1) {
+            if (t == 0) {
+                try {
+                    solvePressure();
+                } catch (...) {
+                    pressureFailed = std::current_exception();
+                }
+            }
+            // Alone on one thread, after a failed solve: nothing more is run.
+            if (t == omp_get_num_threads() - 1 && !(t == 0 && pressureFailed)) {
+                try {
                     if (t > 0) omp_set_num_threads(threads - 1);
                     besidePressure();
+                } catch (...) {
+                    besideFailed = std::current_exception();
                 }
-            } catch (...) {
-                failed[t] = std::current_exception();
             }
         }
         omp_set_max_active_levels(levels);
-        for (const auto& e : failed)
-            if (e) std::rethrow_exception(e);
+        if (pressureFailed) std::rethrow_exception(pressureFailed);
     } else {
         solvePressure();
     }
@@ -643,6 +652,7 @@ void FluidSolver::project(double dt, StepReport& r, const std::function<void()>&
     }
     u_.fillGhosts(opt_.boundaries);
     if (opt_.momentumBudget) book(&MomentumBudget::pressure, &EnergyBudget::pressure, u_, rho_);
+    return besideFailed;
 }
 
 Vec3 FluidSolver::gradAlpha(int i, int j, int k) const {

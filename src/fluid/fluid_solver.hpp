@@ -32,6 +32,7 @@
 #include "fluid/struct_solver.hpp"
 #include "fluid/vof_advection.hpp"
 
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
@@ -207,7 +208,10 @@ class FluidSolver {
     // (A v)_f = ρ_f v_f/Δt − [∇·(η(∇v + ∇vᵀ))]_f on the active faces (fills v's ghosts).
     void applyViscous(double dt, FaceVelocity& v, FaceVelocity& out);
     double dotActive(const FaceVelocity& a, const FaceVelocity& b) const;
-    void project(double dt, StepReport& r, const std::function<void()>& besidePressure);
+    // Returns the work beside the pressure solve's failure, if any, for step() to rethrow once
+    // the fluid step is complete (the last good state is then a projected one).
+    std::exception_ptr project(double dt, StepReport& r,
+                               const std::function<void()>& besidePressure);
     double faceDensity(int c, int i, int j, int k) const;
     // Σ ρ_f v_f ΔV with ρ_f the face mean of the cell densities rho.
     Vec3 momentumOf(const FaceVelocity& v, const std::vector<double>& rho) const;
