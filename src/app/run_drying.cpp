@@ -340,7 +340,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                    "components), pressure solve {:.1f} s ({:.1f} iterations per step){}\n",
                    tm.viscousSolves, double(tm.viscousIterations) / tm.steps, tm.pressureSolve,
                    double(tm.pressureIterations) / tm.steps,
-                   c.boolean("drag.enabled") ? "" : " beside the DEM sub-steps");
+                   run.demBesidePressure() ? " beside the DEM sub-steps" : "");
     const auto gm =
         writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
                            RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c)});

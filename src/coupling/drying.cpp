@@ -131,7 +131,7 @@ DryingStepReport DryingRun::step(double maxDt) {
         particleSeconds = seconds(s0);
     };
     // 3. the fluid step, with the reaction of the previous step's coupling forces
-    const bool beside = demBesidePressure_ && !coupling_.params().drag;
+    const bool beside = demBesidePressure();
     r.fluid = beside ? fluid_->step(r.dt, particleSteps) : fluid_->step(r.dt);
     if (budget) particleMomentum_.centreShiftFlow += fluid_->liquidCentre() - centre;
     timing_.fluid += seconds(t0) - (beside ? particleSeconds : 0.0);

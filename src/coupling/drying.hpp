@@ -101,6 +101,7 @@ class DryingRun {
     // Without drag the DEM sub-steps run beside the fluid's pressure solve (step()); false
     // runs them after the fluid step, for comparison: the results are the same.
     void setDemBesidePressure(bool on) { demBesidePressure_ = on; }
+    bool demBesidePressure() const { return demBesidePressure_ && !coupling_.params().drag; }
 
   private:
     void couplingForces(Particles& p);
