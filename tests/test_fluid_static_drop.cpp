@@ -1,4 +1,5 @@
 // Reduced static-drop validation (MODEL.md §3): Laplace jump, parasitic currents, volume.
+#include "fluid/curvature.hpp"
 #include "fluid/fluid_solver.hpp"
 #include "fluid/shapes.hpp"
 #include "validation/fluid_scenarios.hpp"
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+
+#include <omp.h>
 
 using namespace granula;
 
@@ -208,6 +211,84 @@ TEST(FluidCurvature, CappedWhereTheInterfaceIsNotResolved) {
             EXPECT_LE(std::abs(s.curvature()[c]) * g.dx, 1.0 + 1e-12);
         }
     EXPECT_GT(cells, 0);
+}
+
+TEST(FluidCurvature, ParaboloidsOnASmallSphere) {
+    // A drop of 2.5 cells radius has no complete height columns: every interface cell takes
+    // the paraboloid through the fragments of its block. κ = 2/R within 20 % on average and
+    // 30 % in every cell (measured: +14 %, worst 22 %; the fit over a block of the drop's own
+    // size overestimates, see curvature.cpp).
+    Grid g;
+    g.nx = g.ny = g.nz = 16;
+    g.dx = 1.0 / 16;
+    std::vector<double> alpha(g.cells(), 0.0), kappa;
+    std::vector<std::uint8_t> has;
+    const double R = 2.5 * g.dx;
+    fillSphere(g, {0.5 + 0.013, 0.5 - 0.021, 0.5 + 0.007}, R, alpha, 16);
+    const CurvatureStats st = computeCurvature(g, alpha, {false, false, false}, kappa, has);
+    EXPECT_GT(st.interfaceCells, 100);
+    EXPECT_EQ(st.paraboloid, st.interfaceCells);
+    double mean = 0, worst = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c)
+        if (has[c]) {
+            mean += kappa[c] * R / 2 / st.interfaceCells;
+            worst = std::max(worst, std::abs(kappa[c] * R / 2 - 1));
+        }
+    EXPECT_NEAR(mean, 1.0, 0.2);
+    EXPECT_LT(worst, 0.3);
+}
+
+TEST(FluidCurvature, FallbacksDoNotDependOnTheThreadCount) {
+    // Droplets of 1.2 to 2 cells radius scattered through a 32³ box, some on a drop of 6: heights
+    // fail on most of the droplets and where they touch the drop, so the neighbour means,
+    // paraboloids and normal divergences all run, in threaded passes. One and two threads give the
+    // same κ to the bit and the same statistics.
+    Grid g;
+    g.nx = g.ny = g.nz = 32;
+    g.dx = 1.0 / 32;
+    std::vector<double> alpha(g.cells(), 0.0), drop(g.cells(), 0.0);
+    unsigned seed = 12345;
+    auto uniform = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return (seed >> 8) / double(1u << 24);
+    };
+    fillSphere(g, {0.5, 0.5, 0.5}, 6 * g.dx, alpha, 8);
+    for (int d = 0; d < 60; ++d) {
+        const Vec3 centre(0.1 + 0.8 * uniform(), 0.1 + 0.8 * uniform(), 0.1 + 0.8 * uniform());
+        fillSphere(g, centre, (1.2 + 0.8 * uniform()) * g.dx, drop, 8);
+        for (std::size_t c = 0; c < g.cells(); ++c) alpha[c] = std::min(1.0, alpha[c] + drop[c]);
+    }
+    std::vector<double> kappa1, kappa2;
+    std::vector<std::uint8_t> has1, has2;
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const CurvatureStats a = computeCurvature(g, alpha, {false, false, false}, kappa1, has1);
+    omp_set_num_threads(2);
+    CurvatureWorkspace ws;
+    const CurvatureStats b = computeCurvature(g, alpha, {false, false, false}, kappa2, has2, ws);
+    // Again with the workspace of the call before (a solver reuses it at every step).
+    const CurvatureStats c = computeCurvature(g, alpha, {false, false, false}, kappa2, has2, ws);
+    omp_set_num_threads(threads);
+    EXPECT_GT(a.interfaceCells, 1000);
+    EXPECT_GT(a.paraboloid, 50);
+    EXPECT_GT(a.neighbourMean, 50);
+    for (const CurvatureStats& s : {b, c}) {
+        EXPECT_EQ(s.interfaceCells, a.interfaceCells);
+        EXPECT_EQ(s.heightFunction, a.heightFunction);
+        EXPECT_EQ(s.neighbourMean, a.neighbourMean);
+        EXPECT_EQ(s.paraboloid, a.paraboloid);
+        EXPECT_EQ(s.normalDivergence, a.normalDivergence);
+        EXPECT_EQ(s.capped, a.capped);
+    }
+    EXPECT_EQ(has1, has2);
+    ASSERT_EQ(kappa1.size(), kappa2.size());
+    int differ = 0;
+    for (std::size_t i = 0; i < kappa1.size(); ++i) {
+        differ += kappa1[i] != kappa2[i];
+        EXPECT_TRUE(std::isfinite(kappa1[i]));
+        EXPECT_LE(std::abs(kappa1[i]) * g.dx, 1.0 + 1e-12);
+    }
+    EXPECT_EQ(differ, 0);
 }
 
 TEST(FluidTimeStep, VolumeForceCountsAgainstTheCfl) {

@@ -1,6 +1,7 @@
 // Height-function curvature with fallbacks (see curvature.hpp for the equations).
 #include "fluid/curvature.hpp"
 
+#include "fluid/face_field.hpp"
 #include "fluid/plic.hpp"
 
 #include <algorithm>
@@ -123,22 +124,19 @@ bool solveSmall(double M[6][6], double b[6], int n) {
 // the interface cells in the 5x5x5 block, weighted by fragment area, in the frame of the
 // cell's normal (z into the liquid, so κ = +K of the fitted graph). The 3x3x3 block first: a
 // paraboloid fitted to a sphere over a wider block overestimates κ by ~(reach/2R)².
-bool paraboloidCurvature(const CellAccess& A, int i, int j, int k, int reach, double& kappa) {
+// The fragments come from `fragments`, filled beforehand for every cell a fit may read.
+bool paraboloidCurvature(const CellAccess& A, const std::vector<CurvatureFragment>& fragments,
+                         int i, int j, int k, int reach, double& kappa) {
     const Grid& g = A.g;
     auto footOf = [&](int a, int b, int c, Vec3& foot, Vec3& normal, double& area) {
-        const int idx[3] = {a, b, c};
-        const std::size_t cell = A.index(idx);
-        if (!isInterfaceCell(A.alpha[cell])) return false;
         const int fa = A.fix(0, a), fb = A.fix(1, b), fc = A.fix(2, c);
-        const InterfacePlane p = reconstructPlane(g, A.alpha, fa, fb, fc, A.periodic);
+        const CurvatureFragment& f = fragments[g.index(fa, fb, fc)];
+        if (!f.valid) return false;
         // Periodic neighbours: shift back next to the centre cell.
         const Vec3 shift((a - fa) * g.dx, (b - fb) * g.dx, (c - fc) * g.dx);
-        const InterfacePolygon poly =
-            cutPolygon(p, g.origin + Vec3(fa * g.dx, fb * g.dx, fc * g.dx), g.dx);
-        if (poly.area <= 0) return false;
-        foot = poly.centroid + shift;
-        normal = p.normal;
-        area = poly.area / (g.dx * g.dx);
+        foot = f.centroid + shift;
+        normal = f.normal;
+        area = f.area;
         return true;
     };
     Vec3 p0, n0;
@@ -175,23 +173,77 @@ bool paraboloidCurvature(const CellAccess& A, int i, int j, int k, int reach, do
     return std::isfinite(kappa);
 }
 
+CurvatureStats capCurvature(const Grid& g, std::vector<double>& kappa,
+                            const std::vector<std::uint8_t>& hasKappa, CurvatureStats st) {
+    // An interface curved on less than two cells is not resolved, and what any estimator
+    // returns there is noise: a drying drop's surface wrapped around its particles gave
+    // |κ| ≈ 4/Δx, whose pressure jump σκ drove the gas to m/s. Cap it at a sphere of radius
+    // 2Δx (total curvature 2/R = 1/Δx); a resolved drop (R ≥ 2 cells) is not touched.
+    const double kMax = 1.0 / g.dx;
+    for (std::size_t c = 0; c < g.cells(); ++c)
+        if (hasKappa[c] && std::abs(kappa[c]) > kMax) {
+            kappa[c] = std::clamp(kappa[c], -kMax, kMax);
+            ++st.capped;
+        }
+    return st;
+}
+
+// The fallback for a cell without heights or neighbours with heights: the paraboloid over
+// the 3x3x3 block, then the 5x5x5 one, then κ = −∇·n̂ with n̂ the unit Youngs normals of the
+// six neighbours. Returns 1 for a paraboloid, 2 for the divergence.
+int fallbackCurvature(const CellAccess& A, const std::vector<CurvatureFragment>& fragments, int i,
+                      int j, int k, double& kappa) {
+    if (paraboloidCurvature(A, fragments, i, j, k, 1, kappa) ||
+        paraboloidCurvature(A, fragments, i, j, k, 2, kappa))
+        return 1;
+    double div = 0;
+    for (int d = 0; d < 3; ++d) {
+        int up[3] = {i, j, k}, dn[3] = {i, j, k};
+        up[d] += 1, dn[d] -= 1;
+        auto unit = [&](const int x[3]) {
+            const Vec3 gr = gradient(A, A.fix(0, x[0]), A.fix(1, x[1]), A.fix(2, x[2]));
+            const double l = norm(gr);
+            return l > 0 ? gr[d] / l : 0.0;
+        };
+        div += 0.5 * (unit(up) - unit(dn)) / A.g.dx;
+    }
+    kappa = -div;
+    return 2;
+}
+
 } // namespace
 
 CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                                 const std::array<bool, 3>& periodic, std::vector<double>& kappa,
                                 std::vector<std::uint8_t>& hasKappa) {
+    CurvatureWorkspace ws;
+    return computeCurvature(g, alpha, periodic, kappa, hasKappa, ws);
+}
+
+CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
+                                const std::array<bool, 3>& periodic, std::vector<double>& kappa,
+                                std::vector<std::uint8_t>& hasKappa, CurvatureWorkspace& ws) {
     CurvatureStats st;
     const CellAccess A(g, alpha, periodic);
     kappa.assign(g.cells(), 0.0);
     hasKappa.assign(g.cells(), 0);
-    // 0: not an interface cell, 1: heights, 2: pending fallback.
-    std::vector<std::uint8_t> state(g.cells(), 0);
+    // Every cell's estimate reads only α and, for the fallbacks, the height-function cells'
+    // κ and the PLIC fragments, each computed in a pass before: the passes are threaded and
+    // the result does not depend on the thread count. The work lies on the interface: rows
+    // are handed out dynamically.
+    const bool parallel = g.cells() > kParallelCells;
+    // 0: not an interface cell, 1: heights, 2: pending fallback, 3: needs the paraboloid.
+    std::vector<std::uint8_t>& state = ws.state;
+    state.assign(g.cells(), 0);
+    int interfaceCells = 0, heightFunction = 0, neighbourMean = 0;
+#pragma omp parallel for collapse(2) schedule(dynamic, 4) if (parallel) \
+    reduction(+ : interfaceCells, heightFunction)
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
             for (int i = 0; i < g.nx; ++i) {
                 const std::size_t c = g.index(i, j, k);
                 if (!isInterfaceCell(alpha[c])) continue;
-                ++st.interfaceCells;
+                ++interfaceCells;
                 const Vec3 n = gradient(A, i, j, k);
                 int order[3] = {0, 1, 2};
                 std::sort(order, order + 3,
@@ -203,8 +255,10 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                     ok = heightCurvature(A, i, j, k, d, n[d] > 0 ? 1 : -1, kappa[c]);
                 }
                 state[c] = ok ? 1 : 2;
-                if (ok) ++st.heightFunction;
+                if (ok) ++heightFunction;
             }
+            // The mean of the neighbours' heights where there are any.
+#pragma omp parallel for collapse(2) schedule(dynamic, 4) if (parallel) reduction(+ : neighbourMean)
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
             for (int i = 0; i < g.nx; ++i) {
@@ -223,40 +277,64 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                         }
                 if (cnt > 0) {
                     kappa[c] = sum / cnt;
-                    ++st.neighbourMean;
-                    continue;
+                    ++neighbourMean;
+                } else {
+                    state[c] = 3;
                 }
-                if (paraboloidCurvature(A, i, j, k, 1, kappa[c]) ||
-                    paraboloidCurvature(A, i, j, k, 2, kappa[c])) {
-                    ++st.paraboloid;
-                    continue;
-                }
-                // κ = −∇·n̂ with n̂ the unit Youngs normals of the six neighbours.
-                double div = 0;
-                for (int d = 0; d < 3; ++d) {
-                    int up[3] = {i, j, k}, dn[3] = {i, j, k};
-                    up[d] += 1, dn[d] -= 1;
-                    auto unit = [&](const int x[3]) {
-                        const Vec3 gr = gradient(A, A.fix(0, x[0]), A.fix(1, x[1]), A.fix(2, x[2]));
-                        const double l = norm(gr);
-                        return l > 0 ? gr[d] / l : 0.0;
-                    };
-                    div += 0.5 * (unit(up) - unit(dn)) / g.dx;
-                }
-                kappa[c] = -div;
-                ++st.normalDivergence;
             }
-    // An interface curved on less than two cells is not resolved, and what any estimator
-    // returns there is noise: a drying drop's surface wrapped around its particles gave
-    // |κ| ≈ 4/Δx, whose pressure jump σκ drove the gas to m/s. Cap it at a sphere of radius
-    // 2Δx (total curvature 2/R = 1/Δx); a resolved drop (R ≥ 2 cells) is not touched.
-    const double kMax = 1.0 / g.dx;
+    st.interfaceCells = interfaceCells;
+    st.heightFunction = heightFunction;
+    st.neighbourMean = neighbourMean;
+    // The rest fit a paraboloid through the fragments of their 5x5x5 blocks: each fragment is
+    // computed once, for the cells some fit reads.
+    std::vector<std::size_t>& fits = ws.fits;
+    fits.clear();
     for (std::size_t c = 0; c < g.cells(); ++c)
-        if (hasKappa[c] && std::abs(kappa[c]) > kMax) {
-            kappa[c] = std::clamp(kappa[c], -kMax, kMax);
-            ++st.capped;
-        }
-    return st;
+        if (state[c] == 3) fits.push_back(c);
+    if (fits.empty()) return capCurvature(g, kappa, hasKappa, st);
+    std::vector<std::uint8_t>& wanted = ws.wanted;
+    wanted.assign(g.cells(), 0);
+    for (const std::size_t c : fits) {
+        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
+                  k = int(c / (std::size_t(g.nx) * g.ny));
+        for (int r = -2; r <= 2; ++r)
+            for (int q = -2; q <= 2; ++q)
+                for (int p = -2; p <= 2; ++p) {
+                    const int idx[3] = {i + p, j + q, k + r};
+                    wanted[A.index(idx)] = 1;
+                }
+    }
+    ws.fragments.resize(g.cells());
+    std::vector<CurvatureFragment>& fragments = ws.fragments;
+#pragma omp parallel for schedule(dynamic, 256) if (parallel)
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+        CurvatureFragment& f = fragments[c];
+        f.valid = false;
+        if (!wanted[c] || !isInterfaceCell(alpha[c])) continue;
+        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
+                  k = int(c / (std::size_t(g.nx) * g.ny));
+        const InterfacePlane p = reconstructPlane(g, alpha, i, j, k, periodic);
+        const InterfacePolygon poly =
+            cutPolygon(p, g.origin + Vec3(i * g.dx, j * g.dx, k * g.dx), g.dx);
+        if (poly.area <= 0) continue;
+        f = {poly.centroid, p.normal, poly.area / (g.dx * g.dx), true};
+    }
+    int paraboloid = 0, normalDivergence = 0;
+    const long m = long(fits.size());
+#pragma omp parallel for schedule(dynamic, 8) if (parallel && m > 16) \
+    reduction(+ : paraboloid, normalDivergence)
+    for (long q = 0; q < m; ++q) {
+        const std::size_t c = fits[std::size_t(q)];
+        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
+                  k = int(c / (std::size_t(g.nx) * g.ny));
+        if (fallbackCurvature(A, fragments, i, j, k, kappa[c]) == 1)
+            ++paraboloid;
+        else
+            ++normalDivergence;
+    }
+    st.paraboloid = paraboloid;
+    st.normalDivergence = normalDivergence;
+    return capCurvature(g, kappa, hasKappa, st);
 }
 
 } // namespace granula

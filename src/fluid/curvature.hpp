@@ -15,6 +15,7 @@
 // exist; needs the interface resolved by a few cells (radius of curvature >~ 2 Δx); beyond
 // that |κ| is capped at 1/Δx.
 #include "core/grid.hpp"
+#include "core/vec3.hpp"
 
 #include <array>
 #include <cstdint>
@@ -38,8 +39,27 @@ inline bool isInterfaceCell(double a) {
     return a > kAlphaEps && a < 1.0 - kAlphaEps;
 }
 
+// The PLIC fragment of an interface cell that the paraboloid fallback fits through: centroid
+// (m), unit normal, area in cell faces.
+struct CurvatureFragment {
+    Vec3 centroid;
+    Vec3 normal;
+    double area = 0;
+    bool valid = false;
+};
+
+// Scratch space kept between calls (a solver computes κ at every step).
+struct CurvatureWorkspace {
+    std::vector<std::uint8_t> state, wanted;
+    std::vector<CurvatureFragment> fragments;
+    std::vector<std::size_t> fits;
+};
+
 // Fills kappa (1/m) and hasKappa (1 in interface cells) for the whole grid; periodic axes wrap,
-// other edges repeat the edge cell.
+// other edges repeat the edge cell. Threaded; the result does not depend on the thread count.
+CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
+                                const std::array<bool, 3>& periodic, std::vector<double>& kappa,
+                                std::vector<std::uint8_t>& hasKappa, CurvatureWorkspace& ws);
 CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                                 const std::array<bool, 3>& periodic, std::vector<double>& kappa,
                                 std::vector<std::uint8_t>& hasKappa);

@@ -87,7 +87,7 @@ void FluidSolver::updateMaterial() {
         rho_[c] = densityOf(a);
         eta_[c] = m.liquidViscosity * a + m.gasViscosity * (1 - a);
     }
-    curvatureStats_ = computeCurvature(grid_, alpha_, periodic_, kappa_, hasKappa_);
+    curvatureStats_ = computeCurvature(grid_, alpha_, periodic_, kappa_, hasKappa_, curvatureWork_);
 }
 
 double FluidSolver::faceDensity(int c, int i, int j, int k) const {

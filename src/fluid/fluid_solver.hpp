@@ -244,6 +244,7 @@ class FluidSolver {
     std::vector<double> alpha_, rho_, eta_, p_, kappa_;
     std::vector<std::uint8_t> hasKappa_;
     CurvatureStats curvatureStats_;
+    CurvatureWorkspace curvatureWork_;
     std::vector<Vec3> force_;
     double forceDuration_ = 0;
     Vec3 dragImpulse_;                   // the implicit drag's impulse in the last predictor
