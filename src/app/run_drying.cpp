@@ -18,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -95,6 +96,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "momentum_z"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    // Wall time of the whole run: a restart adds its own to what the checkpoint recorded.
+    double wallBefore = 0;
+    const auto sessionStart = std::chrono::steady_clock::now();
+    auto wallSoFar = [&] {
+        return wallBefore +
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - sessionStart)
+                   .count();
+    };
     if (o.restart) {
         const CheckpointReader r(checkpointFile);
         restoreDem(r, dem);
@@ -118,6 +127,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         run.setInitialLiquidVolume(r.value<double>("run.initial_volume"));
         nextOut = r.value<double>("run.next_output");
         nextHist = r.value<double>("run.next_history");
+        if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
         fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
@@ -158,6 +168,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.write("run.drag_felt", run.pendingDragFelt());
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
+        w.value("run.wall_seconds", wallSoFar());
         w.commit();
     };
     auto writeFluid = [&](const std::filesystem::path& file) {
@@ -266,6 +277,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
     double lastCheckpoint = 0, lastWall = 0;
     long lastFluid = fluid.steps(), lastDem = dem.steps();
+    const long demStepsBefore = dem.steps();
     auto dry = [&] { return run.liquidLeft() < endLiquid; };
     double lastLoss = 0.0; // liquid fraction the last step evaporated
     while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
@@ -323,18 +335,22 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     }
     progress.finish();
     checkpoint();
-    const double wall = progress.elapsed();
-    fmt::print(
-        "{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {} ({:.3g} DEM particle-steps/s)\n",
-        dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
-        formatDuration(wall), dem.steps() * double(n) / wall);
+    const double session = progress.elapsed(), wall = wallSoFar();
+    fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
+               "particle-steps/s)\n",
+               dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
+               formatDuration(wall),
+               o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
+                         : std::string(),
+               double(dem.steps() - demStepsBefore) * double(n) / session);
     const auto& tm = run.timing();
     // The coupling runs inside the DEM sub-steps: the DEM's own share is the difference.
-    fmt::print("where the time went: fluid {:.1f} s, DEM {:.1f} s, coupling forces and their "
+    fmt::print("where the time went{}: fluid {:.1f} s, DEM {:.1f} s, coupling forces and their "
                "reaction {:.1f} s, surface update {:.1f} s, evaporation {:.1f} s, the rest "
                "(output, checks) {:.1f} s\n",
-               tm.fluid, tm.dem - tm.coupling, tm.coupling, tm.transfer, tm.evaporation,
-               wall - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
+               o.restart ? " since the restart" : "", tm.fluid, tm.dem - tm.coupling, tm.coupling,
+               tm.transfer, tm.evaporation,
+               session - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
     if (tm.steps > 0)
         fmt::print("  in the fluid: viscous solves {:.1f} s ({:.1f} iterations per step, three "
                    "components), pressure solve {:.1f} s ({:.1f} iterations per step){}\n",

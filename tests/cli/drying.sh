@@ -23,8 +23,13 @@ head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_d
 # Restart: half-way, then on to the same end, gives the same last state.
 "$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
 "$granula" run "$c" -o "$out/b" --threads 2 --set simulation.end_time=5e-4 > /dev/null
+wall() { grep -o '"wall_time": [0-9.e+-]*' "$1/granule.json" | cut -d' ' -f2; }
+first=$(wall "$out/b")
 "$granula" run "$out/b/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > "$out/rlog.txt"
 grep -q "restarted from" "$out/rlog.txt"
+grep -q "since the restart" "$out/rlog.txt"
+# The granule's wall time is the whole run's: the restart adds to the first part's.
+awk -v a="$first" -v b="$(wall "$out/b")" 'BEGIN { exit !(b > a) }'
 diff <(tail -1 "$out/a/history.csv") <(tail -1 "$out/b/history.csv")
 # The same with drag on: its implicit reaction (coefficient and pull on the grid) is restored.
 drag=(--set drag.enabled=true)
