@@ -239,10 +239,12 @@ TEST(FluidCurvature, ParaboloidsOnASmallSphere) {
 }
 
 TEST(FluidCurvature, FallbacksDoNotDependOnTheThreadCount) {
-    // Droplets of 1.2 to 2 cells radius scattered through a 32³ box, some on a drop of 6: heights
-    // fail on most of the droplets and where they touch the drop, so the neighbour means,
-    // paraboloids and normal divergences all run, in threaded passes. One and two threads give the
-    // same κ to the bit and the same statistics.
+    // Droplets of 1.2 to 2 cells radius scattered through a 32³ box, some on a drop of 6 and
+    // some cut by the box's sides, and lone part-filled cells: heights fail on most of the
+    // droplets and where they touch the drop, so the neighbour means and paraboloids run, and
+    // the lone cells, with too few fragments for a fit, take the normals' divergence. All in
+    // threaded passes. One and two threads give the same κ to the bit and the same statistics,
+    // with closed and with periodic sides.
     Grid g;
     g.nx = g.ny = g.nz = 32;
     g.dx = 1.0 / 32;
@@ -254,41 +256,50 @@ TEST(FluidCurvature, FallbacksDoNotDependOnTheThreadCount) {
     };
     fillSphere(g, {0.5, 0.5, 0.5}, 6 * g.dx, alpha, 8);
     for (int d = 0; d < 60; ++d) {
-        const Vec3 centre(0.1 + 0.8 * uniform(), 0.1 + 0.8 * uniform(), 0.1 + 0.8 * uniform());
+        const Vec3 centre(0.8 * uniform() - 0.1, 0.8 * uniform() + 0.1, 1.2 * uniform() - 0.1);
         fillSphere(g, centre, (1.2 + 0.8 * uniform()) * g.dx, drop, 8);
         for (std::size_t c = 0; c < g.cells(); ++c) alpha[c] = std::min(1.0, alpha[c] + drop[c]);
     }
-    std::vector<double> kappa1, kappa2;
-    std::vector<std::uint8_t> has1, has2;
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
-    const CurvatureStats a = computeCurvature(g, alpha, {false, false, false}, kappa1, has1);
-    omp_set_num_threads(2);
-    CurvatureWorkspace ws;
-    const CurvatureStats b = computeCurvature(g, alpha, {false, false, false}, kappa2, has2, ws);
-    // Again with the workspace of the call before (a solver reuses it at every step).
-    const CurvatureStats c = computeCurvature(g, alpha, {false, false, false}, kappa2, has2, ws);
-    omp_set_num_threads(threads);
-    EXPECT_GT(a.interfaceCells, 1000);
-    EXPECT_GT(a.paraboloid, 50);
-    EXPECT_GT(a.neighbourMean, 50);
-    for (const CurvatureStats& s : {b, c}) {
-        EXPECT_EQ(s.interfaceCells, a.interfaceCells);
-        EXPECT_EQ(s.heightFunction, a.heightFunction);
-        EXPECT_EQ(s.neighbourMean, a.neighbourMean);
-        EXPECT_EQ(s.paraboloid, a.paraboloid);
-        EXPECT_EQ(s.normalDivergence, a.normalDivergence);
-        EXPECT_EQ(s.capped, a.capped);
+    for (int lone = 0; lone < 40; ++lone) {
+        const int i = int(32 * uniform()), j = int(32 * uniform()), k = int(32 * uniform());
+        double& a = alpha[g.index(i, j, k)];
+        if (a == 0.0) a = 0.2 + 0.6 * uniform();
     }
-    EXPECT_EQ(has1, has2);
-    ASSERT_EQ(kappa1.size(), kappa2.size());
-    int differ = 0;
-    for (std::size_t i = 0; i < kappa1.size(); ++i) {
-        differ += kappa1[i] != kappa2[i];
-        EXPECT_TRUE(std::isfinite(kappa1[i]));
-        EXPECT_LE(std::abs(kappa1[i]) * g.dx, 1.0 + 1e-12);
+    for (const std::array<bool, 3> periodic :
+         {std::array<bool, 3>{false, false, false}, std::array<bool, 3>{true, false, true}}) {
+        std::vector<double> kappa1, kappa2;
+        std::vector<std::uint8_t> has1, has2;
+        const int threads = omp_get_max_threads();
+        omp_set_num_threads(1);
+        const CurvatureStats a = computeCurvature(g, alpha, periodic, kappa1, has1);
+        omp_set_num_threads(2);
+        CurvatureWorkspace ws;
+        const CurvatureStats b = computeCurvature(g, alpha, periodic, kappa2, has2, ws);
+        // Again with the workspace of the call before (a solver reuses it at every step).
+        const CurvatureStats c = computeCurvature(g, alpha, periodic, kappa2, has2, ws);
+        omp_set_num_threads(threads);
+        EXPECT_GT(a.interfaceCells, 1000);
+        EXPECT_GT(a.paraboloid, 50);
+        EXPECT_GT(a.neighbourMean, 50);
+        EXPECT_GT(a.normalDivergence, 10);
+        for (const CurvatureStats& s : {b, c}) {
+            EXPECT_EQ(s.interfaceCells, a.interfaceCells);
+            EXPECT_EQ(s.heightFunction, a.heightFunction);
+            EXPECT_EQ(s.neighbourMean, a.neighbourMean);
+            EXPECT_EQ(s.paraboloid, a.paraboloid);
+            EXPECT_EQ(s.normalDivergence, a.normalDivergence);
+            EXPECT_EQ(s.capped, a.capped);
+        }
+        EXPECT_EQ(has1, has2);
+        ASSERT_EQ(kappa1.size(), kappa2.size());
+        int differ = 0;
+        for (std::size_t i = 0; i < kappa1.size(); ++i) {
+            differ += kappa1[i] != kappa2[i];
+            EXPECT_TRUE(std::isfinite(kappa1[i]));
+            EXPECT_LE(std::abs(kappa1[i]) * g.dx, 1.0 + 1e-12);
+        }
+        EXPECT_EQ(differ, 0);
     }
-    EXPECT_EQ(differ, 0);
 }
 
 TEST(FluidTimeStep, VolumeForceCountsAgainstTheCfl) {

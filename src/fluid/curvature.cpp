@@ -132,7 +132,8 @@ bool paraboloidCurvature(const CellAccess& A, const std::vector<CurvatureFragmen
         const int fa = A.fix(0, a), fb = A.fix(1, b), fc = A.fix(2, c);
         const CurvatureFragment& f = fragments[g.index(fa, fb, fc)];
         if (!f.valid) return false;
-        // Periodic neighbours: shift back next to the centre cell.
+        // A neighbour across a periodic side is shifted back next to the centre cell; beyond a
+        // closed side the edge cell's fragment is repeated, shifted out the same way.
         const Vec3 shift((a - fa) * g.dx, (b - fb) * g.dx, (c - fc) * g.dx);
         foot = f.centroid + shift;
         normal = f.normal;
@@ -232,9 +233,12 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
     // the result does not depend on the thread count. The work lies on the interface: rows
     // are handed out dynamically.
     const bool parallel = g.cells() > kParallelCells;
-    // 0: not an interface cell, 1: heights, 2: pending fallback, 3: needs the paraboloid.
+    // 0: not an interface cell, 1: heights, 2: no heights. The neighbour-mean pass reads the
+    // state of the neighbours, so it marks the cells left for a fit in an array of their own.
     std::vector<std::uint8_t>& state = ws.state;
+    std::vector<std::uint8_t>& needsFit = ws.needsFit;
     state.assign(g.cells(), 0);
+    needsFit.assign(g.cells(), 0);
     int interfaceCells = 0, heightFunction = 0, neighbourMean = 0;
 #pragma omp parallel for collapse(2) schedule(dynamic, 4) if (parallel) \
     reduction(+ : interfaceCells, heightFunction)
@@ -257,7 +261,8 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                 state[c] = ok ? 1 : 2;
                 if (ok) ++heightFunction;
             }
-            // The mean of the neighbours' heights where there are any.
+            // A cell without heights of its own takes the mean of its neighbours' where there are
+            // any: consistent with them, which is what lets a drop reach an exact balance.
 #pragma omp parallel for collapse(2) schedule(dynamic, 4) if (parallel) reduction(+ : neighbourMean)
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
@@ -279,18 +284,18 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
                     kappa[c] = sum / cnt;
                     ++neighbourMean;
                 } else {
-                    state[c] = 3;
+                    needsFit[c] = 1;
                 }
             }
     st.interfaceCells = interfaceCells;
     st.heightFunction = heightFunction;
     st.neighbourMean = neighbourMean;
-    // The rest fit a paraboloid through the fragments of their 5x5x5 blocks: each fragment is
-    // computed once, for the cells some fit reads.
+    // The rest fit a paraboloid through the fragments of their 5x5x5 blocks. A fragment is
+    // computed once, for the cells some fit reads: each fit reads up to 125 of them.
     std::vector<std::size_t>& fits = ws.fits;
     fits.clear();
     for (std::size_t c = 0; c < g.cells(); ++c)
-        if (state[c] == 3) fits.push_back(c);
+        if (needsFit[c]) fits.push_back(c);
     if (fits.empty()) return capCurvature(g, kappa, hasKappa, st);
     std::vector<std::uint8_t>& wanted = ws.wanted;
     wanted.assign(g.cells(), 0);

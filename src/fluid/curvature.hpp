@@ -50,7 +50,7 @@ struct CurvatureFragment {
 
 // Scratch space kept between calls (a solver computes κ at every step).
 struct CurvatureWorkspace {
-    std::vector<std::uint8_t> state, wanted;
+    std::vector<std::uint8_t> state, needsFit, wanted;
     std::vector<CurvatureFragment> fragments;
     std::vector<std::size_t> fits;
 };

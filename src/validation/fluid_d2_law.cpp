@@ -66,6 +66,7 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
         const Vec3 centre(0.5 * box, 0.5 * box, 0.5 * box);
         std::vector<double> alpha, kappa;
         std::vector<std::uint8_t> has;
+        CurvatureWorkspace curvatureWork; // reused at every step
         fillSphere(g, centre, R0, alpha, 16);
         const double V0 = volumeOf(g, alpha);
         const int steps = o.reduced ? 150 : 10 * n;
@@ -83,7 +84,7 @@ std::vector<Check> validateD2Law(const ValidationOptions& o) {
             if (s % (steps / 5) == 0)
                 worstShape = std::max(worstShape, sphericity(g, alpha, centre, std::sqrt(R2)));
             if (s == steps) break;
-            computeCurvature(g, alpha, {false, false, false}, kappa, has);
+            computeCurvature(g, alpha, {false, false, false}, kappa, has, curvatureWork);
             limited += applyEvaporation(g, alpha, kappa, has, ep, dt).limited;
         }
         const double fitted = (m * str - st * sr) / (m * stt - st * st);
