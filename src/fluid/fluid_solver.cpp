@@ -194,6 +194,20 @@ void FluidSolver::momentumPredictor(double dt) {
     const bool drag = dragK_.size() == alpha_.size() && dragB_.size() == alpha_.size();
     const double fScale = forceScale(dt);
     double dragImpulse[3] = {0, 0, 0};
+    if (massFluxes_) {
+        // Every face's mass is read by the control volumes of up to twelve faces: computed once.
+        const double rhoL = props_.liquidDensity, rhoG = props_.gasDensity, cfl = dt / dx;
+        if (massFlux_.c[0].data.size() != u_.c[0].data.size()) massFlux_ = u_;
+        for (int d = 0; d < 3; ++d) {
+            const double* liquid = liquidFlux_.c[d].data.data();
+            const double* u = u_.c[d].data.data();
+            double* mass = massFlux_.c[d].data.data();
+            const long m = long(massFlux_.c[d].data.size());
+#pragma omp parallel for schedule(static) if (std::size_t(m) > kParallelCells)
+            for (long q = 0; q < m; ++q)
+                mass[q] = rhoL * liquid[q] + rhoG * (u[q] * cfl - liquid[q]);
+        }
+    }
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         FaceComponent& out = work_.c[c];
@@ -205,7 +219,7 @@ void FluidSolver::momentumPredictor(double dt) {
             const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
             acc += fScale * 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
             const double u0 = uc(i, j, k);
-            const double uAdvected = massFluxes_ ? conservativeAdvection(c, i, j, k, dt) : u0;
+            const double uAdvected = massFluxes_ ? conservativeAdvection(c, i, j, k) : u0;
             for (int d = 0; d < 3; ++d) {
                 const int* ed = unitOffset[d];
                 if (opt_.advectMomentum && !massFluxes_) {
@@ -255,9 +269,8 @@ void FluidSolver::momentumPredictor(double dt) {
     if (drag) cellVelocityOf(work_, dragCellVelocity_);
 }
 
-double FluidSolver::conservativeAdvection(int c, int i, int j, int k, double dt) const {
+double FluidSolver::conservativeAdvection(int c, int i, int j, int k) const {
     const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
-    const double rhoL = props_.liquidDensity, rhoG = props_.gasDensity, cfl = dt / grid_.dx;
     const int* ec = unitOffset[c];
     const FaceComponent& uc = u_.c[c];
     // Mass (density × cell volumes) through the d-face F = (f0, f1, f2); on a periodic axis
@@ -265,9 +278,7 @@ double FluidSolver::conservativeAdvection(int c, int i, int j, int k, double dt)
     auto mass = [&](int d, int f0, int f1, int f2) {
         int F[3] = {f0, f1, f2};
         if (F[d] < 0) F[d] += n[d];
-        const double liquid = liquidFlux_.c[d](F[0], F[1], F[2]);
-        const double volume = u_.c[d](F[0], F[1], F[2]) * cfl;
-        return rhoL * liquid + rhoG * (volume - liquid);
+        return massFlux_.c[d](F[0], F[1], F[2]);
     };
     // The control volume of face (i, j, k) spans cells L = (i, j, k) − e_c and R = (i, j, k);
     // through each of its six sides passes the mean of the masses through the two cells'

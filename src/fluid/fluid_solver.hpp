@@ -200,7 +200,7 @@ class FluidSolver {
     void updateMaterial();
     void momentumPredictor(double dt);
     // ρ̃u/ρ̃ of face (c, i, j, k) after the conservative advection (step 2).
-    double conservativeAdvection(int c, int i, int j, int k, double dt) const;
+    double conservativeAdvection(int c, int i, int j, int k) const;
     void implicitViscosity(double dt, StepReport& r);
     void coupledImplicitViscosity(double dt, StepReport& r);
     // [∇·(η(∇v + ∇vᵀ))]_c at face (c, i, j, k) of a ghost-filled v, N/m³ per m/s.
@@ -237,6 +237,7 @@ class FluidSolver {
     std::array<bool, 3> periodic_{};
     FaceVelocity u_, work_;
     FaceVelocity liquidFlux_;    // the VoF's liquid volume through each face in the step
+    FaceVelocity massFlux_;      // the mass through each face in the step, from liquidFlux_
     std::vector<double> rhoOld_; // cell densities before the advection
     bool massFluxes_ = false;    // this step's liquidFlux_ and rhoOld_ are set
     FaceVelocity cgR_, cgZ_, cgP_, cgQ_, cgDiag_;         // coupled viscous CG vectors
