@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
@@ -84,6 +86,34 @@ std::map<std::string, std::string> readFlatJson(const std::filesystem::path& fil
 
 bool runFinished(const std::filesystem::path& runDir) {
     return std::filesystem::exists(runDir / "granule.json");
+}
+
+double reportedProgress(const std::filesystem::path& log) {
+    std::ifstream in(log, std::ios::binary);
+    if (!in) return 0.0;
+    // The last few lines are enough: a progress line is ~120 characters.
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+    in.seekg(from);
+    std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::replace(tail.begin(), tail.end(), '\r',
+                 '\n'); // a terminal's progress line rewrites itself
+    double frac = 0.0;
+    std::istringstream lines(tail);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.rfind("t = ", 0) != 0) continue;
+        const auto pct = line.find(" %");
+        if (pct == std::string::npos) continue;
+        const auto start = line.find_last_of(' ', pct - 1);
+        if (start == std::string::npos) continue;
+        try {
+            frac = std::clamp(std::stod(line.substr(start + 1, pct - start - 1)) / 100.0, 0.0, 1.0);
+        } catch (const std::exception&) {
+        }
+    }
+    return frac;
 }
 
 std::string slurmScript(const Study& st, const std::filesystem::path& dir,
@@ -251,6 +281,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
     fmt::print(
         "sweep {}: {} runs, {} finished already, {} to run, {} at a time with {} threads each\n",
         st.file.string(), st.runs.size(), st.runs.size() - todo.size(), todo.size(), jobs, threads);
+    std::fflush(stdout); // before the children write
 
     Progress progress(double(todo.size()), "runs");
     std::map<pid_t, std::size_t> running;
@@ -263,8 +294,17 @@ int runSweep(const Study& st, const SweepOptions& o) {
             running[spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt")] = todo[next];
             ++next;
         }
+        // Poll, so that the progress line moves while runs of many minutes are in flight: each
+        // counts with the fraction its own progress line reports.
         int status = 0;
-        const pid_t pid = wait(&status);
+        pid_t pid = 0;
+        while ((pid = waitpid(-1, &status, WNOHANG)) == 0) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(250));
+            double done = double(finished);
+            for (const auto& [child, index] : running)
+                done += reportedProgress(o.outputDir / st.runs[index].name / "log.txt");
+            progress.update(done, fmt::format("{} running, {} failed", running.size(), failed));
+        }
         if (pid < 0) break;
         const auto it = running.find(pid);
         if (it == running.end()) continue;
@@ -278,7 +318,8 @@ int runSweep(const Study& st, const SweepOptions& o) {
                        (o.outputDir / run.name / "log.txt").string());
         }
         running.erase(it);
-        progress.update(double(finished), fmt::format("{} failed", failed), true);
+        progress.update(double(finished),
+                        fmt::format("{} running, {} failed", running.size(), failed), true);
     }
     progress.finish();
     const int rc = collectStudy(st, o.outputDir);

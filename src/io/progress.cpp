@@ -35,7 +35,7 @@ void Progress::update(double time, double frac, const std::string& fields, bool 
     const double eta = frac > 0 ? el * (1.0 - frac) / frac : -1;
     const std::string where = countLabel_.empty()
                                   ? fmt::format("t = {:.4e} s", time)
-                                  : fmt::format("{} {:.0f}/{:.0f}", countLabel_, time, endTime_);
+                                  : fmt::format("{} {:.3g}/{:.0f}", countLabel_, time, endTime_);
     std::string line = fmt::format("{}  {:5.1f} %  {}  elapsed {}  ETA {}", where, 100.0 * frac,
                                    fields, formatDuration(el), formatDuration(eta));
     if (tty_)

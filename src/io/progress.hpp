@@ -8,7 +8,8 @@ namespace granula {
 
 class Progress {
   public:
-    // `countLabel` empty: progress in simulated time; otherwise a count ("runs 3/20").
+    // `countLabel` empty: progress in simulated time; otherwise a count, fractions of it for
+    // what is under way ("runs 3.45/20").
     explicit Progress(double endTime, std::string countLabel = "");
     // `fields` is extra text (e.g. "steps/s 1.2e5"); printed at most every `interval` s.
     void update(double time, const std::string& fields, bool force = false);

@@ -1,0 +1,43 @@
+// The sweep's progress reads how far each run in flight has come from the run's own log.
+#include "app/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace granula;
+
+namespace {
+std::filesystem::path writeLog(const std::string& name, const std::string& text) {
+    const auto file = std::filesystem::temp_directory_path() / name;
+    std::ofstream(file, std::ios::binary) << text;
+    return file;
+}
+} // namespace
+
+TEST(SweepProgress, TheLastProgressLineOfARunsLogCounts) {
+    // A log written to a file (one line per report) after the run's header lines.
+    const auto file = writeLog("granula_test_sweep_log.txt",
+                               "granula 0.1.0: case.toml -> out (1 threads)\n"
+                               "drop: 0.0005 m in a 30 x 30 x 30 grid\n"
+                               "t = 1.0719e-01 s   24.0 %  liquid  76.0 %  fluid steps/s 13.2  "
+                               "elapsed 2m26s  ETA 7m42s\n"
+                               "t = 2.9777e-01 s   62.7 %  liquid  37.3 %  fluid steps/s 7.89  "
+                               "elapsed 11m54s  ETA 7m04s\n");
+    EXPECT_NEAR(reportedProgress(file), 0.627, 1e-12);
+    // A terminal's line rewrites itself with carriage returns; the last one counts.
+    const auto tty =
+        writeLog("granula_test_sweep_tty.txt", "header\n\rt = 1.0e-02 s    5.0 %  liquid 95.0 %\r"
+                                               "t = 2.0e-02 s   10.5 %  liquid 89.5 %");
+    EXPECT_NEAR(reportedProgress(tty), 0.105, 1e-12);
+    // No progress line yet, or no log at all: nothing done.
+    EXPECT_EQ(reportedProgress(writeLog("granula_test_sweep_empty.txt", "granula 0.1.0\n")), 0.0);
+    EXPECT_EQ(reportedProgress(std::filesystem::temp_directory_path() / "granula_no_such_log"),
+              0.0);
+    // Only the tail is read: a long log with the progress line at its end.
+    const auto longLog = writeLog("granula_test_sweep_long.txt",
+                                  std::string(100000, 'x') + "\nt = 3.0e-01 s  100.0 %  done\n");
+    EXPECT_EQ(reportedProgress(longLog), 1.0);
+    for (const auto* f : {&file, &tty, &longLog}) std::filesystem::remove(*f);
+}
