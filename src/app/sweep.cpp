@@ -97,8 +97,8 @@ double reportedProgress(const std::filesystem::path& log) {
     const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
     in.seekg(from);
     std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::replace(tail.begin(), tail.end(), '\r',
-                 '\n'); // a terminal's progress line rewrites itself
+    // A terminal's progress line rewrites itself after a carriage return.
+    std::replace(tail.begin(), tail.end(), '\r', '\n');
     double frac = 0.0;
     std::istringstream lines(tail);
     std::string line;

@@ -292,6 +292,10 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
     st.neighbourMean = neighbourMean;
     // The rest fit a paraboloid through the fragments of their 5x5x5 blocks. A fragment is
     // computed once, for the cells some fit reads: each fit reads up to 125 of them.
+    auto cellOf = [&](std::size_t c) {
+        return std::array<int, 3>{int(c % g.nx), int((c / g.nx) % g.ny),
+                                  int(c / (std::size_t(g.nx) * g.ny))};
+    };
     std::vector<std::size_t>& fits = ws.fits;
     fits.clear();
     for (std::size_t c = 0; c < g.cells(); ++c)
@@ -300,8 +304,7 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
     std::vector<std::uint8_t>& wanted = ws.wanted;
     wanted.assign(g.cells(), 0);
     for (const std::size_t c : fits) {
-        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
-                  k = int(c / (std::size_t(g.nx) * g.ny));
+        const auto [i, j, k] = cellOf(c);
         for (int r = -2; r <= 2; ++r)
             for (int q = -2; q <= 2; ++q)
                 for (int p = -2; p <= 2; ++p) {
@@ -316,8 +319,7 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
         CurvatureFragment& f = fragments[c];
         f.valid = false;
         if (!wanted[c] || !isInterfaceCell(alpha[c])) continue;
-        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
-                  k = int(c / (std::size_t(g.nx) * g.ny));
+        const auto [i, j, k] = cellOf(c);
         const InterfacePlane p = reconstructPlane(g, alpha, i, j, k, periodic);
         const InterfacePolygon poly =
             cutPolygon(p, g.origin + Vec3(i * g.dx, j * g.dx, k * g.dx), g.dx);
@@ -330,8 +332,7 @@ CurvatureStats computeCurvature(const Grid& g, const std::vector<double>& alpha,
     reduction(+ : paraboloid, normalDivergence)
     for (long q = 0; q < m; ++q) {
         const std::size_t c = fits[std::size_t(q)];
-        const int i = int(c % g.nx), j = int((c / g.nx) % g.ny),
-                  k = int(c / (std::size_t(g.nx) * g.ny));
+        const auto [i, j, k] = cellOf(c);
         if (fallbackCurvature(A, fragments, i, j, k, kappa[c]) == 1)
             ++paraboloid;
         else
