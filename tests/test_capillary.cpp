@@ -603,6 +603,89 @@ TEST(Coupling, SpreadReactionConservesMomentum) {
     EXPECT_NEAR(norm(interpolateVector(g, uniform, p.position[3]) - Vec3(1, 2, 3)), 0, 1e-14);
 }
 
+// The smoothed spread (coupling.reaction_weights = "liquid_smoothed") against an independent
+// three-pass average: with α = 1 its weights are those of interpolating the 27-cell average
+// (the adjoint), to round-off, also where stencils are clamped at the box's sides; on a flat
+// liquid it puts nothing into the gas and still sums to minus the forces; it spreads a
+// particle's reaction thinner than the eight-cell liquid weights; and without liquid in reach
+// it falls back to the plain weights.
+TEST(Coupling, SmoothedSpreadIsTheAdjointOfTheSmoothedInterpolation) {
+    Grid g;
+    g.nx = 5, g.ny = 6, g.nz = 7; // distinct sizes: a mixed-up axis shows
+    g.dx = 20e-6;
+    const Vec3 top{5 * g.dx, 6 * g.dx, 7 * g.dx};
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> unit(0, 1), f(-1e-6, 1e-6);
+    std::vector<double> phi(g.cells());
+    for (auto& v : phi) v = unit(rng);
+    // The estimator's average: three cells per axis, the outermost cell counted twice.
+    std::vector<double> smooth = phi, next(g.cells());
+    const int n[3] = {g.nx, g.ny, g.nz};
+    for (int d = 0; d < 3; ++d) {
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    int lo[3] = {i, j, k}, hi[3] = {i, j, k};
+                    lo[d] = std::max(lo[d] - 1, 0), hi[d] = std::min(hi[d] + 1, n[d] - 1);
+                    next[g.index(i, j, k)] =
+                        (smooth[g.index(lo[0], lo[1], lo[2])] + smooth[g.index(i, j, k)] +
+                         smooth[g.index(hi[0], hi[1], hi[2])]) /
+                        3.0;
+                }
+        smooth.swap(next);
+    }
+    const std::vector<double> full(g.cells(), 1.0);
+    for (int t = 0; t < 200; ++t) {
+        // a third of them within a cell of a side, where the stencils clamp
+        Vec3 x{unit(rng) * top.x, unit(rng) * top.y, unit(rng) * top.z};
+        if (t % 3 == 0) x.z = unit(rng) * g.dx;
+        if (t % 3 == 1) x.x = top.x - unit(rng) * g.dx;
+        std::vector<Vec3> density;
+        spreadReactionSmoothed(g, {x}, {Vec3(-1, 0, 0)}, density, full);
+        double spread = 0, weights = 0;
+        for (std::size_t c = 0; c < g.cells(); ++c) {
+            const double w = density[c].x * g.cellVolume(); // the weight of cell c
+            spread += w * phi[c];
+            weights += w;
+        }
+        ASSERT_NEAR(weights, 1.0, 1e-13);
+        ASSERT_NEAR(spread, interpolate(g, smooth, x), 1e-13) << t;
+    }
+    // A flat liquid below k = 3, particles in the band across its surface.
+    std::vector<double> alpha(g.cells(), 0.0);
+    for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) alpha[g.index(i, j, k)] = 1.0;
+    std::uniform_real_distribution<double> zBand(2.6 * g.dx, 3.4 * g.dx);
+    std::vector<Vec3> x, force;
+    Vec3 total;
+    for (int i = 0; i < 20; ++i) {
+        x.push_back({unit(rng) * top.x, unit(rng) * top.y, zBand(rng)});
+        force.push_back({f(rng), f(rng), f(rng)});
+        total += force.back();
+    }
+    std::vector<Vec3> smoothed, eight;
+    spreadReactionSmoothed(g, x, force, smoothed, alpha);
+    spreadReaction(g, x, force, eight, &alpha);
+    Vec3 sum;
+    double gas = 0, peakSmoothed = 0, peakEight = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+        sum += smoothed[c] * g.cellVolume();
+        if (alpha[c] == 0.0) gas += norm(smoothed[c]);
+        peakSmoothed = std::max(peakSmoothed, norm(smoothed[c]));
+        peakEight = std::max(peakEight, norm(eight[c]));
+    }
+    EXPECT_EQ(gas, 0.0);
+    EXPECT_NEAR(norm(sum + total), 0.0, 1e-12 * norm(total));
+    EXPECT_LT(peakSmoothed, 0.8 * peakEight);
+    // No liquid within reach: the plain trilinear weights.
+    const Vec3 high{0.5 * top.x, 0.5 * top.y, top.z - 0.5 * g.dx};
+    std::vector<Vec3> dry, plain;
+    spreadReactionSmoothed(g, {high}, {Vec3(1e-6, 2e-6, 3e-6)}, dry, alpha);
+    spreadReaction(g, {high}, {Vec3(1e-6, 2e-6, 3e-6)}, plain);
+    for (std::size_t c = 0; c < g.cells(); ++c) ASSERT_EQ(norm(dry[c] - plain[c]), 0.0);
+}
+
 TEST(Coupling, SpreadDragIsMinusTheParticlesDragAtTheFluidVelocity) {
     // The drag's reaction as a linear drag f = b − K u: for any uniform fluid velocity U,
     // Σ (b − K U) V = −Σ γ (U − v), with the plain and the liquid weights alike.
