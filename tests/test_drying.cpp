@@ -41,9 +41,9 @@ struct Outcome {
     bool inside;
 };
 
-Outcome dryTinyDrop(int threads, const std::string& text = tinyDrop()) {
+Outcome dryTinyDrop(int threads) {
     omp_set_num_threads(threads);
-    DryingSetup setup = buildFromText(text);
+    DryingSetup setup = buildFromText(tinyDrop());
     DryingRun& run = *setup.run;
     Outcome o{};
     double scale = 0;
@@ -85,22 +85,6 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
     const Outcome b = dryTinyDrop(2);
     EXPECT_NEAR(b.time, a.time, 0.02 * a.time);
     EXPECT_NEAR(b.packing, a.packing, 0.05 * a.packing);
-}
-
-// The reaction spread over the smoothed estimator's cells: the same checks, and the grid
-// still receives minus the particles' force at every step.
-TEST(Drying, SmoothedReactionSpreadDriesWithMomentumBalancedAtEveryStep) {
-    std::string text = tinyDrop();
-    text += "\n[coupling]\nreaction_weights = \"liquid_smoothed\"\n";
-    const Outcome a = dryTinyDrop(1, text);
-    EXPECT_LT(a.liquidLeft, 1e-3);
-    EXPECT_NEAR(a.time, 2.0e-3, 0.5e-3);
-    EXPECT_TRUE(a.inside);
-    EXPECT_LT(a.worstMomentumError, 1e-12);
-    EXPECT_GT(a.packing, 0.1);
-    EXPECT_LT(a.packing, 0.74);
-    const Outcome eight = dryTinyDrop(1);
-    EXPECT_NE(a.time, eight.time) << "the option must reach the run";
 }
 
 // Without drag the DEM sub-steps run beside the pressure solve, on the second thread: they

@@ -157,11 +157,7 @@ DryingStepReport DryingRun::step(double maxDt) {
     auto& f = fluid_->volumeForce();
     f.assign(fluid_->grid().cells(), Vec3{});
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
-    if (smoothedReaction_)
-        spreadReactionSmoothed(fluid_->grid(), dem_->particles().position, externalSum_, f,
-                               fluid_->alpha());
-    else
-        spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
+    spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
     fluid_->setVolumeForceDuration(r.dt);
     if (coupling_.params().drag) {
         // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls

@@ -47,11 +47,6 @@ class DryingRun {
               double demTimeStep, bool reactionToLiquid = true);
 
     DryingStepReport step(double maxDt);
-    // The reaction of the surface forces spread over the α-gradient estimator's cells
-    // (spreadReactionSmoothed) rather than the eight of the interpolation; with liquid weights
-    // only (coupling.reaction_weights = "liquid_smoothed"). The drag keeps its eight cells:
-    // its interpolation and its spreading must stay adjoint.
-    void smoothReaction(bool on) { smoothedReaction_ = on && reactionToLiquid_; }
 
     FluidSolver& fluid() { return *fluid_; }
     const FluidSolver& fluid() const { return *fluid_; }
@@ -121,7 +116,6 @@ class DryingRun {
     EvaporationParams evap_;
     double demDt_;
     bool reactionToLiquid_;
-    bool smoothedReaction_ = false;
     bool demBesidePressure_ = true;
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;

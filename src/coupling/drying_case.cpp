@@ -13,11 +13,9 @@ void declareDryingKeys(Schema& s) {
         .defaultsTo(1e-3);
     s.text("coupling.reaction_weights",
            "how the particles' reaction is spread on the grid: liquid (the interpolation "
-           "weights times alpha: onto the liquid the particle pulls on), liquid_smoothed (the "
-           "same over the 4x4x4 cells the smoothed alpha-gradient estimator reads: fewer, "
-           "longer steps) or trilinear (MODEL.md eq. 13 literally, half of it onto the gas; "
-           "see docs/VALIDATION.md)")
-        .oneOf({"liquid", "liquid_smoothed", "trilinear"})
+           "weights times alpha: onto the liquid the particle pulls on) or trilinear (MODEL.md "
+           "eq. 13 literally, half of it onto the gas; see docs/VALIDATION.md)")
+        .oneOf({"liquid", "trilinear"})
         .defaultsTo(std::string("liquid"));
     s.real("evaporation.speedup", "", "factor on the evaporation rate (saves time; see docs)")
         .range(1.0, 100.0)
@@ -50,8 +48,7 @@ DryingSetup buildDrying(const Case& c) {
     evap.diffusion *= c.real("evaporation.speedup");
     b.run = std::make_unique<DryingRun>(
         std::move(b.fluid.solver), std::move(b.dem.dem), ParticleSurfaceCoupling(params, surface),
-        b.fluid.evaporation, evap, b.dem.dt, c.text("coupling.reaction_weights") != "trilinear");
-    b.run->smoothReaction(c.text("coupling.reaction_weights") == "liquid_smoothed");
+        b.fluid.evaporation, evap, b.dem.dt, c.text("coupling.reaction_weights") == "liquid");
     return b;
 }
 

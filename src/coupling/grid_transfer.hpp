@@ -40,18 +40,6 @@ TrilinearStencil transferStencil(const Grid& g, const Vec3& x, const std::vector
 void spreadReaction(const Grid& g, const std::vector<Vec3>& position,
                     const std::vector<Vec3>& force, std::vector<Vec3>& forceDensity,
                     const std::vector<double>* liquid = nullptr);
-// The same onto the liquid, with each of the eight cells' weight shared over its 3 x 3 x 3
-// block (clamped at the box's sides, where the outermost cell takes the share beyond it)
-// before the α weighting: the cells whose α the α-gradient estimator reads when it averages α
-// over three cells per axis (surface.alpha_smoothing), up to 4 x 4 x 4 of them. Sums to minus
-// the particles' force like the others; with α = 1 everywhere it is the adjoint of
-// interpolating the three-cell average. Where none of the cells holds liquid, the plain
-// weights. Why: near dryness the last liquid around a particle may be a few thin cells, and
-// the eight-cell spread accelerates them so hard that the step shrinks to keep the CFL number
-// (docs/VALIDATION.md, "The reaction spread over the estimator's cells").
-void spreadReactionSmoothed(const Grid& g, const std::vector<Vec3>& position,
-                            const std::vector<Vec3>& force, std::vector<Vec3>& forceDensity,
-                            const std::vector<double>& liquid);
 // The drag's reaction on the fluid as a linear drag f = b − K u (FluidSolver::dragCoefficient),
 // spread with the same weights: K += w γ/V, b += w γ v/V for particles at `position` with drag
 // coefficients γ = 6πηr and velocities v. For the fluid at the particles' velocities f = 0;
