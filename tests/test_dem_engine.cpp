@@ -2,6 +2,7 @@
 #include "particles/cohesion.hpp"
 #include "particles/dem.hpp"
 #include "particles/insertion.hpp"
+#include "particles/overlap_peak.hpp"
 #include "validation/dem_scenarios.hpp"
 
 #include <gtest/gtest.h>
@@ -152,4 +153,35 @@ TEST(WetDry, ContactDriesOnceAlphaFallsAndNeverRewets) {
     std::fill(alpha.begin(), alpha.end(), 1.0);
     dem.computeForces();
     EXPECT_NE(flags() & kDry, 0) << "a dried bond must not re-wet";
+}
+
+// The place an overlap blow-up names: the pair or wall of the largest overlap / min radius,
+// with the particles' ids and the contact point.
+TEST(OverlapPeak, FindsTheWorstPairOrWall) {
+    Particles p;
+    const double r = 1e-5;
+    p.add({0, 0, 0}, {}, r, 2000);       // pair overlapping by 0.4 r ...
+    p.add({1.6 * r, 0, 0}, {}, r, 2000); // ...
+    p.add({10 * r, 0, 0}, {}, r, 2000);  // with the small one: 0.9 of the small radius
+    p.add({10 * r, 1.1 * r, 0}, {}, 0.5 * r, 2000);
+    p.add({20 * r, 0, -4.3 * r}, {}, r, 2000); // the wall at z = -5 r overlaps it by 0.3 r
+    for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = std::int64_t(100 + i);
+    std::vector<Wall> walls =
+        boxWalls({-5 * r, -5 * r, -5 * r}, {30 * r, 5 * r, 5 * r}, true, true);
+    OverlapPeak w = largestOverlap(p, walls);
+    EXPECT_NEAR(w.overRadius, 0.8, 1e-12); // 0.4 r over the small particle's 0.5 r
+    EXPECT_EQ(w.wall, -1);
+    EXPECT_EQ(w.i, 2u);
+    EXPECT_EQ(w.j, 3u);
+    EXPECT_NEAR(norm(w.position - Vec3(10 * r, 0.8 * r, 0)), 0.0, 1e-12 * r);
+    EXPECT_NE(describeOverlap(w, p, walls).find("between particles 102 and 103"),
+              std::string::npos);
+    p.position[4].z = -4.95 * r; // now the wall: 0.95 r
+    w = largestOverlap(p, walls);
+    EXPECT_NEAR(w.overRadius, 0.95, 1e-12);
+    ASSERT_GE(w.wall, 0);
+    EXPECT_EQ(walls[std::size_t(w.wall)].normal.z, 1.0);
+    EXPECT_NEAR(norm(w.position - Vec3(20 * r, 0, -5 * r)), 0.0, 1e-12 * r);
+    EXPECT_NE(describeOverlap(w, p, walls).find("of particle 104 with the wall"),
+              std::string::npos);
 }

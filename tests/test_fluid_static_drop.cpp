@@ -1,4 +1,5 @@
 // Reduced static-drop validation (MODEL.md §3): Laplace jump, parasitic currents, volume.
+#include "fluid/blow_up_place.hpp"
 #include "fluid/curvature.hpp"
 #include "fluid/fluid_solver.hpp"
 #include "fluid/shapes.hpp"
@@ -380,4 +381,36 @@ TEST(FluidMomentum, ConservativeAdvectionConservesMomentumAcrossTheInterface) {
     }
     EXPECT_GT(error[0], 1e-3);
     EXPECT_LT(error[1], 1e-5);
+}
+
+// The place a blow-up message names: the face of the largest speed, its centre, and a NaN
+// face before any finite one; maxSpeed turns NaN with it (std::max alone would pass it by).
+TEST(FluidBlowUp, FastestFaceAndNonFiniteSpeedsAreFound) {
+    Grid g;
+    g.nx = 4, g.ny = 5, g.nz = 6;
+    g.dx = 0.1;
+    FluidSolver s(g, FluidProperties{}, FluidOptions{});
+    FaceVelocity& u = s.faceVelocityMutable();
+    u.c[0](1, 2, 3) = 0.5;
+    u.c[1](3, 5, 0) = -2.0; // the y-face on the box's high side, the largest
+    u.c[2](0, 1, 4) = 1.5;
+    EXPECT_EQ(s.maxSpeed(), 2.0);
+    FluidSolver::FacePeak f = s.fastestFace();
+    EXPECT_EQ(f.speed, 2.0);
+    EXPECT_EQ(f.axis, 1);
+    EXPECT_EQ(f.i, 3);
+    EXPECT_EQ(f.j, 5);
+    EXPECT_EQ(f.k, 0);
+    EXPECT_NEAR(norm(f.position - Vec3(0.35, 0.5, 0.05)), 0.0, 1e-15);
+    const std::string place = describeFastestFace(s);
+    EXPECT_NE(place.find("y-face of cell (3, 5, 0) at (0.35, 0.5, 0.05) m"), std::string::npos)
+        << place;
+    u.c[2](2, 2, 2) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(std::isnan(s.maxSpeed()));
+    f = s.fastestFace();
+    EXPECT_EQ(f.axis, 2);
+    EXPECT_EQ(f.i * 100 + f.j * 10 + f.k, 222);
+    EXPECT_EQ(describeNonFiniteAlpha(s), "");
+    s.alphaMutable()[g.index(1, 2, 3)] = std::numeric_limits<double>::infinity();
+    EXPECT_NE(describeNonFiniteAlpha(s).find("cell (1, 2, 3)"), std::string::npos);
 }

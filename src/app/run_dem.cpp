@@ -10,6 +10,7 @@
 #include "particles/dem_case.hpp"
 #include "particles/dem_checkpoint.hpp"
 #include "particles/insertion.hpp"
+#include "particles/overlap_peak.hpp"
 
 #include <fmt/format.h>
 
@@ -110,7 +111,9 @@ int runDemCase(const Case& c, const RunOptions& o) {
                 !std::isfinite(ke) ? "kinetic energy is not finite"
                 : !std::isfinite(d.elasticEnergy)
                     ? "elastic energy is not finite"
-                    : fmt::format("an overlap reached {:.3g} radii", d.maxOverlapOverRadius);
+                    : fmt::format("an overlap reached {:.3g} radii, {}", d.maxOverlapOverRadius,
+                                  describeOverlap(largestOverlap(dem.particles(), dem.walls()),
+                                                  dem.particles(), dem.walls()));
             dem.particles().position = goodX;
             dem.particles().velocity = goodV;
             snaps.writeFile(o.outputDir / "last_good.vtu", dem, goodDiag);

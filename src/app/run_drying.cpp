@@ -6,6 +6,7 @@
 #include "coupling/coupling_case.hpp"
 #include "coupling/drying_case.hpp"
 #include "evaporation/vapour.hpp"
+#include "fluid/blow_up_place.hpp"
 #include "fluid/fluid_case.hpp"
 #include "io/checkpoint.hpp"
 #include "io/history.hpp"
@@ -15,6 +16,7 @@
 #include "io/vtk.hpp"
 #include "particles/dem_case.hpp"
 #include "particles/dem_checkpoint.hpp"
+#include "particles/overlap_peak.hpp"
 
 #include <fmt/format.h>
 
@@ -243,13 +245,15 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             if (!std::isfinite(norm2(p.position[i])) || !std::isfinite(norm2(p.velocity[i])))
                 what = fmt::format("particle {} has a non-finite position or velocity", p.id[i]);
         if (what.empty() && dem.diagnostics().maxOverlapOverRadius > 1.0)
-            what = fmt::format("an overlap reached {:.3g} radii",
-                               dem.diagnostics().maxOverlapOverRadius);
+            what = fmt::format("an overlap reached {:.3g} radii, {}",
+                               dem.diagnostics().maxOverlapOverRadius,
+                               describeOverlap(largestOverlap(p, dem.walls()), p, dem.walls()));
         const double umax = fluid.maxSpeed();
         if (what.empty() && (!std::isfinite(umax) || umax * last.dt / g.dx > 1.0))
-            what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g})", umax, umax * last.dt / g.dx);
+            what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g}) {}", umax,
+                               umax * last.dt / g.dx, describeFastestFace(fluid));
         if (what.empty() && !std::isfinite(fluid.liquidVolume()))
-            what = "liquid volume is not finite";
+            what = "liquid volume is not finite: alpha " + describeNonFiniteAlpha(fluid);
         if (what.empty()) {
             goodX = p.position, goodAlpha = fluid.alpha(), goodTime = fluid.time();
             return;

@@ -3,6 +3,7 @@
 #include "app/case_types.hpp"
 #include "core/error.hpp"
 #include "evaporation/vapour.hpp"
+#include "fluid/blow_up_place.hpp"
 #include "fluid/fluid_case.hpp"
 #include "io/history.hpp"
 #include "io/progress.hpp"
@@ -128,6 +129,12 @@ int runFluidCase(const Case& c, const RunOptions& o) {
         const double umax = s.maxSpeed();
         // A step far beyond its stable limit shows as a non-finite or CFL > 1 velocity.
         if (!std::isfinite(umax) || umax * dt / g.dx > 1.0 || !std::isfinite(s.liquidVolume())) {
+            // Where, from the state that blew up, before the last good one replaces it.
+            const std::string place =
+                !std::isfinite(umax) || umax * dt / g.dx > 1.0
+                    ? fmt::format("max |u| = {:.3g} m/s (CFL {:.3g}) {}", umax, umax * dt / g.dx,
+                                  describeFastestFace(s))
+                    : "liquid volume is not finite: alpha " + describeNonFiniteAlpha(s);
             const std::filesystem::path file = o.outputDir / "last_good.vti";
             const long steps = s.steps();
             const double t = s.time();
@@ -137,10 +144,9 @@ int runFluidCase(const Case& c, const RunOptions& o) {
             s.interfaceChanged();
             writeFields(file);
             throw SimulationError(fmt::format(
-                "blow-up at step {} (t = {:.6e} s): max |u| = {:.3g} m/s (CFL {:.3g}); the "
-                "state at the last good record (t = {:.6e} s) is in {}; try a smaller "
-                "solver.capillary_factor or solver.cfl",
-                steps, t, umax, umax * dt / g.dx, goodTime, file.string()));
+                "blow-up at step {} (t = {:.6e} s): {}; the state at the last good record (t "
+                "= {:.6e} s) is in {}; try a smaller solver.capillary_factor or solver.cfl",
+                steps, t, place, goodTime, file.string()));
         }
         const bool done = s.time() >= endTime * (1 - 1e-12);
         if (s.time() >= nextHist * (1 - 1e-9) || done) {

@@ -795,13 +795,38 @@ double FluidSolver::kineticEnergy() const {
 
 double FluidSolver::maxSpeed() const {
     double m = 0;
+    bool finite = true;
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         for (int k = 0; k < uc.n[2]; ++k)
             for (int j = 0; j < uc.n[1]; ++j)
-                for (int i = 0; i < uc.n[0]; ++i) m = std::max(m, std::abs(uc(i, j, k)));
+                for (int i = 0; i < uc.n[0]; ++i) {
+                    const double v = uc(i, j, k);
+                    finite = finite && v == v; // std::max would pass a NaN by
+                    m = std::max(m, std::abs(v));
+                }
     }
-    return m;
+    return finite ? m : std::numeric_limits<double>::quiet_NaN();
+}
+
+FluidSolver::FacePeak FluidSolver::fastestFace() const {
+    FacePeak peak;
+    for (int c = 0; c < 3; ++c) {
+        const FaceComponent& uc = u_.c[c];
+        for (int k = 0; k < uc.n[2]; ++k)
+            for (int j = 0; j < uc.n[1]; ++j)
+                for (int i = 0; i < uc.n[0]; ++i) {
+                    const double v = std::abs(uc(i, j, k));
+                    if (!(v <= peak.speed)) { // also the first NaN, which then stays
+                        if (!std::isfinite(peak.speed)) continue;
+                        peak.speed = v, peak.axis = c, peak.i = i, peak.j = j, peak.k = k;
+                    }
+                }
+    }
+    Vec3 x = grid_.cellCentre(peak.i, peak.j, peak.k);
+    x[peak.axis] -= 0.5 * grid_.dx;
+    peak.position = x;
+    return peak;
 }
 
 double FluidSolver::interfaceArea() const {

@@ -184,11 +184,19 @@ class FluidSolver {
     long steps() const { return steps_; }
 
     // Diagnostics.
-    double liquidVolume() const;   // m³
-    double kineticEnergy() const;  // J, Σ ½ ρ_f u_f² over faces
-    Vec3 momentum() const;         // kg m/s, Σ ρ_f u_f ΔV over the active faces
-    Vec3 liquidCentre() const;     // m, the centroid of α
-    double maxSpeed() const;       // m/s, max over faces of |u_c|
+    double liquidVolume() const;  // m³
+    double kineticEnergy() const; // J, Σ ½ ρ_f u_f² over faces
+    Vec3 momentum() const;        // kg m/s, Σ ρ_f u_f ΔV over the active faces
+    Vec3 liquidCentre() const;    // m, the centroid of α
+    double maxSpeed() const;      // m/s, max over faces of |u_c|; NaN if any face is NaN
+    // Where maxSpeed is: the face of the largest |u_c|, or the first non-finite one. For the
+    // blow-up message, which names the place.
+    struct FacePeak {
+        double speed = 0;
+        int axis = 0, i = 0, j = 0, k = 0; // face (i, j, k) normal to axis: cells I - e_axis, I
+        Vec3 position;                     // the face centre, m
+    };
+    FacePeak fastestFace() const;
     double interfaceArea() const;  // m², Σ of the PLIC polygon areas
     double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
     // Kept only with FluidOptions::momentumBudget.

@@ -20,6 +20,16 @@ grep -q '"touches_box": [01]' "$out/dry/granule.json"
 echo 'not_a_key = 1' >> "$out/dry/case.toml"
 "$granula" analyze "$out/dry" 2>&1 >/dev/null | grep -q "distance to the box is not measured"
 head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
+# A gravity the capillary step cannot carry: stopped with rc 3, naming the quantity, the step
+# and the place, the last good state on disk.
+set +e
+"$granula" run "$c" -o "$out/boom" --set 'fluid.gravity=[0.0, 0.0, -1e7]' > /dev/null 2> "$out/boom.err"
+rc=$?
+set -e
+test "$rc" -eq 3 || { echo "blow-up rc $rc"; cat "$out/boom.err"; exit 1; }
+grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face of cell (.*) at (.*) m" "$out/boom.err" ||
+  { echo "blow-up message lacks the place:"; cat "$out/boom.err"; exit 1; }
+test -s "$out/boom/last_good.vtu" && test -s "$out/boom/last_good.vti"
 # Restart: half-way, then on to the same end, gives the same last state.
 "$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
 "$granula" run "$c" -o "$out/b" --threads 2 --set simulation.end_time=5e-4 > /dev/null

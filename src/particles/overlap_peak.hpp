@@ -1,0 +1,29 @@
+#pragma once
+// Where the largest overlap of a blow-up is, so that its message can name the place. Brute
+// force over every pair and wall, O(N²): it runs once, when a run already stops, and must not
+// depend on a neighbour list that the blow-up may have broken. The measure is the DEM
+// diagnostics' own, overlap / min(r_i, r_j) (a wall: overlap / r_i).
+#include "particles/particles.hpp"
+#include "particles/walls.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace granula {
+
+struct OverlapPeak {
+    double overRadius = 0;
+    std::size_t i = 0, j = 0; // the particles (indices); j unused for a wall
+    int wall = -1;            // the wall's index, or -1 for a pair
+    Vec3 position;            // the contact point, m
+};
+
+OverlapPeak largestOverlap(const Particles& p, const std::vector<Wall>& walls);
+
+// "between particles 12 and 40 at (x, y, z) m" / "of particle 12 with the wall at z = 0 m
+// (normal (0, 0, 1)), at (x, y, z) m", with the particles' ids.
+std::string describeOverlap(const OverlapPeak& peak, const Particles& p,
+                            const std::vector<Wall>& walls);
+
+} // namespace granula
