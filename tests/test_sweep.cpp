@@ -1,5 +1,6 @@
-// The sweep's progress reads how far each run in flight has come from the run's own log.
-#include "app/sweep.hpp"
+// The sweep's progress reads how far each run in flight has come from the run's own log,
+// with the parser that lives beside the line's writer (io/progress).
+#include "io/progress.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,19 +26,33 @@ TEST(SweepProgress, TheLastProgressLineOfARunsLogCounts) {
                                "elapsed 2m26s  ETA 7m42s\n"
                                "t = 2.9777e-01 s   62.7 %  liquid  37.3 %  fluid steps/s 7.89  "
                                "elapsed 11m54s  ETA 7m04s\n");
-    EXPECT_NEAR(reportedProgress(file), 0.627, 1e-12);
+    EXPECT_NEAR(lastProgressFraction(file), 0.627, 1e-12);
     // A terminal's line rewrites itself with carriage returns; the last one counts.
     const auto tty =
-        writeLog("granula_test_sweep_tty.txt", "header\n\rt = 1.0e-02 s    5.0 %  liquid 95.0 %\r"
-                                               "t = 2.0e-02 s   10.5 %  liquid 89.5 %");
-    EXPECT_NEAR(reportedProgress(tty), 0.105, 1e-12);
+        writeLog("granula_test_sweep_tty.txt",
+                 "header\n\rt = 1.0e-02 s    5.0 %  liquid 95.0 %  elapsed 1s  ETA 19s\r"
+                 "t = 2.0e-02 s   10.5 %  liquid 89.5 %  elapsed 2s  ETA 17s");
+    EXPECT_NEAR(lastProgressFraction(tty), 0.105, 1e-12);
     // No progress line yet, or no log at all: nothing done.
-    EXPECT_EQ(reportedProgress(writeLog("granula_test_sweep_empty.txt", "granula 0.1.0\n")), 0.0);
-    EXPECT_EQ(reportedProgress(std::filesystem::temp_directory_path() / "granula_no_such_log"),
+    EXPECT_EQ(lastProgressFraction(writeLog("granula_test_sweep_empty.txt", "granula 0.1.0\n")),
+              0.0);
+    EXPECT_EQ(lastProgressFraction(std::filesystem::temp_directory_path() / "granula_no_such_log"),
               0.0);
     // Only the tail is read: a long log with the progress line at its end.
-    const auto longLog = writeLog("granula_test_sweep_long.txt",
-                                  std::string(100000, 'x') + "\nt = 3.0e-01 s  100.0 %  done\n");
-    EXPECT_EQ(reportedProgress(longLog), 1.0);
+    const auto longLog =
+        writeLog("granula_test_sweep_long.txt",
+                 std::string(100000, 'x') + "\nt = 3.0e-01 s  100.0 %  done  elapsed 9s  ETA 0s\n");
+    EXPECT_EQ(lastProgressFraction(longLog), 1.0);
     for (const auto* f : {&file, &tty, &longLog}) std::filesystem::remove(*f);
+}
+
+// The parser reads what the writer writes: a change to one shows here.
+TEST(SweepProgress, TheParserReadsTheLinesProgressWrites) {
+    for (double f : {0.0, 0.004, 0.25, 0.627, 0.999, 1.0}) {
+        const std::string line =
+            progressLine("t = 1.2345e-01 s", f, "liquid  37.3 %  fluid steps/s 7.89", 714, 424);
+        EXPECT_NEAR(progressFractionOf(line), f, 0.0005 + 1e-12) << line;
+    }
+    EXPECT_LT(progressFractionOf("drop: 0.0005 m in a 30 x 30 x 30 grid"), 0.0);
+    EXPECT_LT(progressFractionOf("liquid 50 % left"), 0.0); // no elapsed: not a progress line
 }

@@ -88,34 +88,6 @@ bool runFinished(const std::filesystem::path& runDir) {
     return std::filesystem::exists(runDir / "granule.json");
 }
 
-double reportedProgress(const std::filesystem::path& log) {
-    std::ifstream in(log, std::ios::binary);
-    if (!in) return 0.0;
-    // The last few lines are enough: a progress line is ~120 characters.
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
-    in.seekg(from);
-    std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    // A terminal's progress line rewrites itself after a carriage return.
-    std::replace(tail.begin(), tail.end(), '\r', '\n');
-    double frac = 0.0;
-    std::istringstream lines(tail);
-    std::string line;
-    while (std::getline(lines, line)) {
-        if (line.rfind("t = ", 0) != 0) continue;
-        const auto pct = line.find(" %");
-        if (pct == std::string::npos) continue;
-        const auto start = line.find_last_of(' ', pct - 1);
-        if (start == std::string::npos) continue;
-        try {
-            frac = std::clamp(std::stod(line.substr(start + 1, pct - start - 1)) / 100.0, 0.0, 1.0);
-        } catch (const std::exception&) {
-        }
-    }
-    return frac;
-}
-
 std::string slurmScript(const Study& st, const std::filesystem::path& dir,
                         const std::filesystem::path& granula) {
     std::ostringstream s;
@@ -302,7 +274,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
             std::this_thread::sleep_for(std::chrono::milliseconds(250));
             double done = double(finished);
             for (const auto& [child, index] : running)
-                done += reportedProgress(o.outputDir / st.runs[index].name / "log.txt");
+                done += lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
             progress.update(done, fmt::format("{} running, {} failed", running.size(), failed));
         }
         if (pid < 0) break;

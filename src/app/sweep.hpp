@@ -24,8 +24,5 @@ std::string slurmScript(const Study& study, const std::filesystem::path& dir,
                         const std::filesystem::path& granula);
 
 bool runFinished(const std::filesystem::path& runDir);
-// The fraction (0..1) a run's log reports on its last progress line ("t = … s   62.7 %  …"),
-// 0 where it has printed none yet: the sweep's progress counts the runs in flight by it.
-double reportedProgress(const std::filesystem::path& log);
 
 } // namespace granula

@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 
 namespace granula {
 
@@ -23,6 +27,42 @@ std::string formatDuration(double s) {
     return fmt::format("{}s", t);
 }
 
+std::string progressLine(const std::string& where, double fraction, const std::string& fields,
+                         double elapsed, double eta) {
+    return fmt::format("{}  {:5.1f} %  {}  elapsed {}  ETA {}", where, 100.0 * fraction, fields,
+                       formatDuration(elapsed), formatDuration(eta));
+}
+
+double progressFractionOf(const std::string& line) {
+    // The percentage is the first " %" of the line, the number before it.
+    const auto pct = line.find(" %");
+    if (pct == std::string::npos || pct == 0 || line.find("  elapsed ", pct) == std::string::npos)
+        return -1.0;
+    const auto start = line.find_last_of(' ', pct - 1);
+    if (start == std::string::npos) return -1.0;
+    try {
+        return std::clamp(std::stod(line.substr(start + 1, pct - start - 1)) / 100.0, 0.0, 1.0);
+    } catch (const std::exception&) {
+        return -1.0;
+    }
+}
+
+double lastProgressFraction(const std::filesystem::path& log) {
+    std::ifstream in(log, std::ios::binary);
+    if (!in) return 0.0;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(std::max<std::streamoff>(0, size - 4096)); // a progress line is ~120 characters
+    std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::replace(tail.begin(), tail.end(), '\r', '\n');
+    double frac = 0.0;
+    std::istringstream lines(tail);
+    std::string line;
+    while (std::getline(lines, line))
+        if (const double f = progressFractionOf(line); f >= 0) frac = f;
+    return frac;
+}
+
 void Progress::update(double time, const std::string& fields, bool force) {
     update(time, endTime_ > 0 ? time / endTime_ : 0.0, fields, force);
 }
@@ -36,8 +76,7 @@ void Progress::update(double time, double frac, const std::string& fields, bool 
     const std::string where = countLabel_.empty()
                                   ? fmt::format("t = {:.4e} s", time)
                                   : fmt::format("{} {:.3g}/{:.0f}", countLabel_, time, endTime_);
-    std::string line = fmt::format("{}  {:5.1f} %  {}  elapsed {}  ETA {}", where, 100.0 * frac,
-                                   fields, formatDuration(el), formatDuration(eta));
+    const std::string line = progressLine(where, frac, fields, el, eta);
     if (tty_)
         fmt::print("\r{:<110}", line);
     else

@@ -2,6 +2,7 @@
 // One progress line for long runs: simulated time, % done, rates and ETA. On a terminal it is
 // redrawn in place; in a log (CI, batch jobs) a new line is printed every few seconds instead.
 #include <chrono>
+#include <filesystem>
 #include <string>
 
 namespace granula {
@@ -28,5 +29,15 @@ class Progress {
 };
 
 std::string formatDuration(double seconds);
+
+// The line Progress prints: "WHERE  62.7 %  FIELDS  elapsed 11m54s  ETA 7m04s".
+std::string progressLine(const std::string& where, double fraction, const std::string& fields,
+                         double elapsed, double eta);
+// The fraction (0..1) such a line reports; negative for any other line.
+double progressFractionOf(const std::string& line);
+// The fraction the last progress line of a log reports (its last 4 KiB, carriage returns
+// taken as line ends, as a terminal's redrawn line leaves them), 0 where it has printed none
+// yet or there is no log: the sweep counts its runs in flight by it.
+double lastProgressFraction(const std::filesystem::path& log);
 
 } // namespace granula
