@@ -185,3 +185,27 @@ TEST(OverlapPeak, FindsTheWorstPairOrWall) {
     EXPECT_NE(describeOverlap(w, p, walls).find("of particle 104 with the wall"),
               std::string::npos);
 }
+
+// Its cell list finds what every pair would: random, crowded spheres of two sizes, against
+// brute force over all pairs.
+TEST(OverlapPeak, CellListAgreesWithAllPairs) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int trial = 0; trial < 5; ++trial) {
+        Particles p;
+        const double r = 1e-5;
+        for (int i = 0; i < 400; ++i)
+            p.add({u(rng) * 40 * r, u(rng) * 40 * r, u(rng) * 40 * r}, {}, (i % 3 ? 1.0 : 0.4) * r,
+                  2000);
+        double worst = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (std::size_t j = i + 1; j < p.size(); ++j) {
+                const double overlap =
+                    p.radius[i] + p.radius[j] - norm(p.position[j] - p.position[i]);
+                if (overlap > 0)
+                    worst = std::max(worst, overlap / std::min(p.radius[i], p.radius[j]));
+            }
+        ASSERT_GT(worst, 0.5) << "the test needs overlaps";
+        EXPECT_NEAR(largestOverlap(p, {}).overRadius, worst, 1e-12) << trial;
+    }
+}
