@@ -795,18 +795,18 @@ double FluidSolver::kineticEnergy() const {
 
 double FluidSolver::maxSpeed() const {
     double m = 0;
-    bool finite = true;
+    bool noNaN = true;
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         for (int k = 0; k < uc.n[2]; ++k)
             for (int j = 0; j < uc.n[1]; ++j)
                 for (int i = 0; i < uc.n[0]; ++i) {
                     const double v = uc(i, j, k);
-                    finite = finite && v == v; // std::max would pass a NaN by
+                    noNaN = noNaN && v == v; // std::max would pass a NaN by
                     m = std::max(m, std::abs(v));
                 }
     }
-    return finite ? m : std::numeric_limits<double>::quiet_NaN();
+    return noNaN ? m : std::numeric_limits<double>::quiet_NaN();
 }
 
 FluidSolver::FacePeak FluidSolver::fastestFace() const {
