@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -184,6 +185,10 @@ TEST(OverlapPeak, FindsTheWorstPairOrWall) {
     EXPECT_NEAR(norm(w.position - Vec3(20 * r, 0, -5 * r)), 0.0, 1e-12 * r);
     EXPECT_NE(describeOverlap(w, p, walls).find("of particle 104 with the wall"),
               std::string::npos);
+    // A non-finite particle is named by its id.
+    EXPECT_EQ(describeNonFiniteParticle(p), "");
+    p.velocity[3].y = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(describeNonFiniteParticle(p).rfind("particle 103 (position (", 0), 0u);
 }
 
 // Its cell list finds what every pair would: random, crowded spheres of two sizes, against

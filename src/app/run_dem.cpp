@@ -107,13 +107,15 @@ int runDemCase(const Case& c, const RunOptions& o) {
         // A step far too long or a wrong parameter shows as overlaps beyond the radius or a
         // non-finite energy: stop with the last good state on disk.
         if (!std::isfinite(ke) || !std::isfinite(d.elasticEnergy) || d.maxOverlapOverRadius > 1.0) {
+            const Particles& p = dem.particles();
+            const std::string first = describeNonFiniteParticle(p);
+            const std::string at = first.empty() ? "" : ", first at " + first;
             std::string what =
-                !std::isfinite(ke) ? "kinetic energy is not finite"
+                !std::isfinite(ke) ? "kinetic energy is not finite" + at
                 : !std::isfinite(d.elasticEnergy)
-                    ? "elastic energy is not finite"
+                    ? "elastic energy is not finite" + at
                     : fmt::format("an overlap reached {:.3g} radii, {}", d.maxOverlapOverRadius,
-                                  describeOverlap(largestOverlap(dem.particles(), dem.walls()),
-                                                  dem.particles(), dem.walls()));
+                                  describeOverlap(largestOverlap(p, dem.walls()), p, dem.walls()));
             dem.particles().position = goodX;
             dem.particles().velocity = goodV;
             snaps.writeFile(o.outputDir / "last_good.vtu", dem, goodDiag);

@@ -91,4 +91,15 @@ std::string describeOverlap(const OverlapPeak& peak, const Particles& p,
                        w.normal.z, at);
 }
 
+std::string describeNonFiniteParticle(const Particles& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3 &x = p.position[i], &v = p.velocity[i];
+        if (std::isfinite(dot(x, x)) && std::isfinite(dot(v, v))) continue;
+        return fmt::format("particle {} (position ({:.4g}, {:.4g}, {:.4g}) m, velocity ({:.4g}, "
+                           "{:.4g}, {:.4g}) m/s)",
+                           p.id[i], x.x, x.y, x.z, v.x, v.y, v.z);
+    }
+    return "";
+}
+
 } // namespace granula

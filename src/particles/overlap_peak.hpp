@@ -26,4 +26,8 @@ OverlapPeak largestOverlap(const Particles& p, const std::vector<Wall>& walls);
 std::string describeOverlap(const OverlapPeak& peak, const Particles& p,
                             const std::vector<Wall>& walls);
 
+// "particle 12 (position (…) m, velocity (…) m/s)" for the first particle with a non-finite
+// position or velocity; "" where all are finite.
+std::string describeNonFiniteParticle(const Particles& p);
+
 } // namespace granula
