@@ -402,9 +402,26 @@ TEST(FluidBlowUp, FastestFaceAndNonFiniteSpeedsAreFound) {
     EXPECT_EQ(f.j, 5);
     EXPECT_EQ(f.k, 0);
     EXPECT_NEAR(norm(f.position - Vec3(0.35, 0.5, 0.05)), 0.0, 1e-15);
-    const std::string place = describeFastestFace(s);
-    EXPECT_NE(place.find("y-face of cell (3, 5, 0) at (0.35, 0.5, 0.05) m"), std::string::npos)
-        << place;
+    s.alphaMutable()[g.index(3, 4, 0)] = 0.25;
+    const std::string side = describeFastestFace(s);
+    EXPECT_NE(side.find("y-face of cell (3, 4, 0) on the box's high y side at (0.35, 0.5, 0.05) "
+                        "m, alpha = 0.25"),
+              std::string::npos)
+        << side;
+    u.c[1](3, 5, 0) = 0.0;
+    s.alphaMutable()[g.index(0, 0, 4)] = 0.75;
+    s.alphaMutable()[g.index(0, 1, 4)] = 0.5;
+    const std::string inner = describeFastestFace(s); // the z-face (0, 1, 4) at 1.5 m/s
+    EXPECT_NE(inner.find("z-face between cells (0, 1, 3) and (0, 1, 4) at (0.05, 0.15, 0.4) m, "
+                         "alpha = 0 | 0.5"),
+              std::string::npos)
+        << inner;
+    u.c[0](0, 0, 4) = -1.8; // the x-face on the low side, beside the cell of 0.75
+    const std::string low = describeFastestFace(s);
+    EXPECT_NE(low.find("x-face of cell (0, 0, 4) on the box's low x side at (0, 0.05, 0.45) m, "
+                       "alpha = 0.75"),
+              std::string::npos)
+        << low;
     u.c[2](2, 2, 2) = std::numeric_limits<double>::quiet_NaN();
     EXPECT_TRUE(std::isnan(s.maxSpeed()));
     f = s.fastestFace();

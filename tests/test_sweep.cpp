@@ -43,7 +43,16 @@ TEST(SweepProgress, TheLastProgressLineOfARunsLogCounts) {
         writeLog("granula_test_sweep_long.txt",
                  std::string(100000, 'x') + "\nt = 3.0e-01 s  100.0 %  done  elapsed 9s  ETA 0s\n");
     EXPECT_EQ(lastProgressFraction(longLog), 1.0);
-    for (const auto* f : {&file, &tty, &longLog}) std::filesystem::remove(*f);
+    // The 4 KiB tail starting inside a progress line: the fragment's "liquid  37.3 %" is not
+    // the run's fraction, and no whole line follows.
+    const std::string line =
+        "t = 2.0e-01 s   20.0 %  liquid  37.3 %  fluid steps/s 7.89  elapsed 1s  ETA 9s\n";
+    const std::size_t cut = line.find("  liquid");
+    const std::string pad(4096 - (line.size() - cut), 'w');
+    const auto cutLog =
+        writeLog("granula_test_sweep_cut.txt", std::string(5000, 'h') + "\n" + line + pad);
+    EXPECT_EQ(lastProgressFraction(cutLog), 0.0);
+    for (const auto* f : {&file, &tty, &longLog, &cutLog}) std::filesystem::remove(*f);
 }
 
 // The parser reads what the writer writes: a change to one shows here.

@@ -11,16 +11,21 @@ std::string describeFastestFace(const FluidSolver& fluid) {
     const FluidSolver::FacePeak f = fluid.fastestFace();
     const Grid& g = fluid.grid();
     const int n[3] = {g.nx, g.ny, g.nz};
-    // The liquid fraction on the face's two sides (a side of the box has only one).
+    // The cells on the face's two sides; a face on a side of the box has one.
     int lo[3] = {f.i, f.j, f.k}, hi[3] = {f.i, f.j, f.k};
-    lo[f.axis] = std::max(lo[f.axis] - 1, 0);
-    hi[f.axis] = std::min(hi[f.axis], n[f.axis] - 1);
-    const double aLo = fluid.alpha()[g.index(lo[0], lo[1], lo[2])];
-    const double aHi = fluid.alpha()[g.index(hi[0], hi[1], hi[2])];
-    return fmt::format("on the {}-face of cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) m, "
-                       "alpha = {:.3g} | {:.3g} on its two sides",
-                       "xyz"[f.axis], f.i, f.j, f.k, f.position.x, f.position.y, f.position.z, aLo,
-                       aHi);
+    --lo[f.axis];
+    const bool hasLo = lo[f.axis] >= 0, hasHi = hi[f.axis] < n[f.axis];
+    auto cell = [&](const int* c) { return fmt::format("({}, {}, {})", c[0], c[1], c[2]); };
+    auto alphaOf = [&](const int* c) { return fluid.alpha()[g.index(c[0], c[1], c[2])]; };
+    const std::string at =
+        fmt::format("at ({:.4g}, {:.4g}, {:.4g}) m", f.position.x, f.position.y, f.position.z);
+    const char axis = "xyz"[f.axis];
+    if (hasLo && hasHi)
+        return fmt::format("on the {}-face between cells {} and {} {}, alpha = {:.3g} | {:.3g}",
+                           axis, cell(lo), cell(hi), at, alphaOf(lo), alphaOf(hi));
+    const int* inside = hasHi ? hi : lo;
+    return fmt::format("on the {}-face of cell {} on the box's {} {} side {}, alpha = {:.3g}", axis,
+                       cell(inside), hasHi ? "low" : "high", axis, at, alphaOf(inside));
 }
 
 std::string describeNonFiniteAlpha(const FluidSolver& fluid) {

@@ -7,7 +7,8 @@
 
 namespace granula {
 
-// "on the x-face of cell (i, j, k) at (x, y, z) m, α = a | b on its two sides"
+// "on the x-face between cells (i-1, j, k) and (i, j, k) at (x, y, z) m, alpha = a | b", or
+// "on the x-face of cell (0, j, k) on the box's low x side at (…) m, alpha = a"
 std::string describeFastestFace(const FluidSolver& fluid);
 // "first in cell (i, j, k) at (x, y, z) m"; "" where α is finite everywhere
 std::string describeNonFiniteAlpha(const FluidSolver& fluid);

@@ -52,9 +52,13 @@ double lastProgressFraction(const std::filesystem::path& log) {
     if (!in) return 0.0;
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
-    in.seekg(std::max<std::streamoff>(0, size - 4096)); // a progress line is ~120 characters
+    const std::streamoff from = std::max<std::streamoff>(0, size - 4096); // lines ~120 chars
+    in.seekg(from);
     std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::replace(tail.begin(), tail.end(), '\r', '\n');
+    // Read from inside the file, the first line is a fragment: its "liquid 37.3 %" could pass
+    // for the fraction.
+    if (from > 0) tail.erase(0, std::min(tail.size(), tail.find('\n')));
     double frac = 0.0;
     std::istringstream lines(tail);
     std::string line;

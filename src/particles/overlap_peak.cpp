@@ -25,12 +25,17 @@ OverlapPeak largestOverlap(const Particles& p, const std::vector<Wall>& walls) {
                 lo[k] = std::min(lo[k], p.position[i][k]),
                 hi[k] = std::max(hi[k], p.position[i][k]);
     }
-    double width = 2 * rmax;
-    const double sides = double(std::min<std::size_t>(n, std::size_t(1) << 20));
-    for (int k = 0; k < 3; ++k) width = std::max(width, (hi[k] - lo[k]) / sides);
-    auto cellOf = [&](const Vec3& x, int k) { return std::int64_t((x[k] - lo[k]) / width); };
+    // Cells of the largest diameter, every overlapping pair within one cell of each other.
+    // Indices are clamped to what the packed key holds: a particle thrown far away shares the
+    // last cell with the others out there, which only adds candidates, never hides a pair.
+    const double width = 2 * rmax > 0 ? 2 * rmax : 1.0;
+    constexpr double kLast = double((std::int64_t(1) << 21) - 2);
+    auto cellOf = [&](const Vec3& x, int k) {
+        const double u = (x[k] - lo[k]) / width;
+        return std::int64_t(u >= 0 ? std::min(u, kLast) : 0.0); // NaN (inf - inf) -> 0
+    };
     auto key = [](std::int64_t a, std::int64_t b, std::int64_t c) {
-        return (a << 42) | (b << 21) | c; // < 2^21 cells per side by the width above
+        return (a << 42) | (b << 21) | c;
     };
     std::vector<std::pair<std::int64_t, std::size_t>> cells;
     cells.reserve(n);

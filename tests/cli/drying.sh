@@ -27,7 +27,7 @@ set +e
 rc=$?
 set -e
 test "$rc" -eq 3 || { echo "blow-up rc $rc"; cat "$out/boom.err"; exit 1; }
-grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face of cell (.*) at (.*) m" "$out/boom.err" ||
+grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face .*cells* (.*) at (.*) m, alpha = " "$out/boom.err" ||
   { echo "blow-up message lacks the place:"; cat "$out/boom.err"; exit 1; }
 test -s "$out/boom/last_good.vtu" && test -s "$out/boom/last_good.vti"
 # Restart: half-way, then on to the same end, gives the same last state.

@@ -26,7 +26,7 @@ expect 2 "boundary.y_high" info "$c" --set 'boundary.y_high="slippery"'
 expect 2 "drop.diameter" run "$c" -o "$out/x" --set drop.diameter=2e-3
 test ! -e "$out/x/history.csv" || { echo "FAILED: a refused case started running"; fail=1; }
 # A gravity far beyond what the capillary step can carry: stopped, last good state on disk.
-expect 3 "blow-up at step .*face of cell (.*) at (.*) m, alpha = " run "$c" -o "$out/boom" --set 'fluid.gravity=[0.0, 0.0, -1e7]'
+expect 3 "blow-up at step .*[xyz]-face .*cells* (.*) at (.*) m, alpha = " run "$c" -o "$out/boom" --set 'fluid.gravity=[0.0, 0.0, -1e7]'
 test -s "$out/boom/last_good.vti" || { echo "FAILED: no last_good.vti after the blow-up"; fail=1; }
 "$granula" info "$c" | grep -q "drying time" || { echo "FAILED: info prints no drying time"; fail=1; }
 exit $fail
