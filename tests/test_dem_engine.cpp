@@ -191,9 +191,9 @@ TEST(OverlapPeak, FindsTheWorstPairOrWall) {
     EXPECT_EQ(describeNonFiniteParticle(p).rfind("particle 103 (position (", 0), 0u);
 }
 
-// Its cell list finds what every pair would: random, crowded spheres of two sizes, against
-// brute force over all pairs.
-TEST(OverlapPeak, CellListAgreesWithAllPairs) {
+// The fresh neighbour list it searches finds what every pair would: random, crowded spheres
+// of two sizes, against brute force over all pairs.
+TEST(OverlapPeak, AgreesWithAllPairs) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(0, 1);
     for (int trial = 0; trial < 5; ++trial) {

@@ -794,19 +794,7 @@ double FluidSolver::kineticEnergy() const {
 }
 
 double FluidSolver::maxSpeed() const {
-    double m = 0;
-    bool noNaN = true;
-    for (int c = 0; c < 3; ++c) {
-        const FaceComponent& uc = u_.c[c];
-        for (int k = 0; k < uc.n[2]; ++k)
-            for (int j = 0; j < uc.n[1]; ++j)
-                for (int i = 0; i < uc.n[0]; ++i) {
-                    const double v = uc(i, j, k);
-                    noNaN = noNaN && v == v; // std::max would pass a NaN by
-                    m = std::max(m, std::abs(v));
-                }
-    }
-    return noNaN ? m : std::numeric_limits<double>::quiet_NaN();
+    return fastestFace().speed;
 }
 
 FluidSolver::FacePeak FluidSolver::fastestFace() const {

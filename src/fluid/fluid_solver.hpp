@@ -188,7 +188,7 @@ class FluidSolver {
     double kineticEnergy() const; // J, Σ ½ ρ_f u_f² over faces
     Vec3 momentum() const;        // kg m/s, Σ ρ_f u_f ΔV over the active faces
     Vec3 liquidCentre() const;    // m, the centroid of α
-    double maxSpeed() const;      // m/s, max over faces of |u_c|; NaN if any face is NaN
+    double maxSpeed() const; // m/s, max over faces of |u_c|; non-finite if a face is (fastestFace)
     // Where maxSpeed is: the face of the largest |u_c|, or the first non-finite one. For the
     // blow-up message, which names the place.
     struct FacePeak {

@@ -1,8 +1,8 @@
 #pragma once
-// Where the largest overlap of a blow-up is, so that its message can name the place. Its own
-// sorted cell list, O(N log N): it runs once, when a run already stops, and must not depend on
-// a neighbour list that the blow-up may have broken. The measure is the DEM diagnostics' own,
-// overlap / min(r_i, r_j) (a wall: overlap / r_i).
+// Where the largest overlap of a blow-up is, so that its message can name the place: the
+// pairs of a neighbour list built afresh, and the walls; it runs once, when a run already
+// stops. The measure is the DEM diagnostics' own, overlap / min(r_i, r_j) (a wall:
+// overlap / r_i).
 #include "particles/particles.hpp"
 #include "particles/walls.hpp"
 
