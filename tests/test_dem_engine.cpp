@@ -185,6 +185,19 @@ TEST(OverlapPeak, FindsTheWorstPairOrWall) {
     EXPECT_NEAR(norm(w.position - Vec3(20 * r, 0, -5 * r)), 0.0, 1e-12 * r);
     EXPECT_NE(describeOverlap(w, p, walls).find("of particle 104 with the wall"),
               std::string::npos);
+    // The blow-up's clause: the place alone where the figures agree, both figures where the
+    // step moved the particles on after the force evaluation, and no place where none overlap.
+    const std::string same = describeOverlapBlowUp(0.95, w, p, walls);
+    EXPECT_EQ(same.rfind("an overlap reached 0.95 radii, of particle 104 with the wall", 0), 0u)
+        << same;
+    const std::string moved = describeOverlapBlowUp(1.3, w, p, walls);
+    EXPECT_NE(moved.find("1.3 radii at the last force evaluation; in the current positions the "
+                         "largest is 0.95 radii, of particle 104"),
+              std::string::npos)
+        << moved;
+    const std::string apart = describeOverlapBlowUp(1.3, OverlapPeak{}, p, walls);
+    EXPECT_NE(apart.find("no particles overlap"), std::string::npos) << apart;
+    EXPECT_EQ(apart.find("no overlap found"), std::string::npos);
     // A non-finite particle is named by its id.
     EXPECT_EQ(describeNonFiniteParticle(p), "");
     p.velocity[3].y = std::numeric_limits<double>::quiet_NaN();

@@ -422,6 +422,20 @@ TEST(FluidBlowUp, FastestFaceAndNonFiniteSpeedsAreFound) {
                        "alpha = 0.75"),
               std::string::npos)
         << low;
+    {
+        // On a periodic axis the side face is the seam: both cells, the last and the first.
+        FluidOptions po;
+        po.boundaries[0] = po.boundaries[1] = BoundaryKind::Periodic;
+        FluidSolver ps(g, FluidProperties{}, po);
+        ps.faceVelocityMutable().c[0](0, 2, 1) = 3.0;
+        ps.alphaMutable()[g.index(3, 2, 1)] = 0.5;
+        ps.alphaMutable()[g.index(0, 2, 1)] = 1.0;
+        const std::string seam = describeFastestFace(ps);
+        EXPECT_NE(seam.find("x-face between cells (3, 2, 1) and (0, 2, 1) across the periodic x "
+                            "seam at (0, 0.25, 0.15) m, alpha = 0.5 | 1"),
+                  std::string::npos)
+            << seam;
+    }
     u.c[2](2, 2, 2) = std::numeric_limits<double>::quiet_NaN();
     EXPECT_TRUE(std::isnan(s.maxSpeed()));
     f = s.fastestFace();

@@ -114,8 +114,8 @@ int runDemCase(const Case& c, const RunOptions& o) {
                 !std::isfinite(ke) ? "kinetic energy is not finite" + at
                 : !std::isfinite(d.elasticEnergy)
                     ? "elastic energy is not finite" + at
-                    : fmt::format("an overlap reached {:.3g} radii, {}", d.maxOverlapOverRadius,
-                                  describeOverlap(largestOverlap(p, dem.walls()), p, dem.walls()));
+                    : describeOverlapBlowUp(d.maxOverlapOverRadius, largestOverlap(p, dem.walls()),
+                                            p, dem.walls());
             dem.particles().position = goodX;
             dem.particles().velocity = goodV;
             snaps.writeFile(o.outputDir / "last_good.vtu", dem, goodDiag);

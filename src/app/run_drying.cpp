@@ -245,9 +245,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             if (!std::isfinite(norm2(p.position[i])) || !std::isfinite(norm2(p.velocity[i])))
                 what = fmt::format("particle {} has a non-finite position or velocity", p.id[i]);
         if (what.empty() && dem.diagnostics().maxOverlapOverRadius > 1.0)
-            what = fmt::format("an overlap reached {:.3g} radii, {}",
-                               dem.diagnostics().maxOverlapOverRadius,
-                               describeOverlap(largestOverlap(p, dem.walls()), p, dem.walls()));
+            what = describeOverlapBlowUp(dem.diagnostics().maxOverlapOverRadius,
+                                         largestOverlap(p, dem.walls()), p, dem.walls());
         const double umax = fluid.maxSpeed();
         if (what.empty() && (!std::isfinite(umax) || umax * last.dt / g.dx > 1.0))
             what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g}) {}", umax,

@@ -20,6 +20,16 @@ std::string describeFastestFace(const FluidSolver& fluid) {
     const std::string at =
         fmt::format("at ({:.4g}, {:.4g}, {:.4g}) m", f.position.x, f.position.y, f.position.z);
     const char axis = "xyz"[f.axis];
+    // On a periodic axis the face on the box's side is the seam between the last cell and the
+    // first: name both, as for an inner face.
+    if (fluid.options().boundaries[2 * std::size_t(f.axis)] == BoundaryKind::Periodic &&
+        !(hasLo && hasHi)) {
+        lo[f.axis] = n[f.axis] - 1, hi[f.axis] = 0;
+        return fmt::format(
+            "on the {}-face between cells {} and {} across the periodic {} seam {}, alpha = "
+            "{:.3g} | {:.3g}",
+            axis, cell(lo), cell(hi), axis, at, alphaOf(lo), alphaOf(hi));
+    }
     if (hasLo && hasHi)
         return fmt::format("on the {}-face between cells {} and {} {}, alpha = {:.3g} | {:.3g}",
                            axis, cell(lo), cell(hi), at, alphaOf(lo), alphaOf(hi));

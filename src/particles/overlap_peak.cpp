@@ -57,6 +57,19 @@ std::string describeOverlap(const OverlapPeak& peak, const Particles& p,
                        w.normal.z, at);
 }
 
+std::string describeOverlapBlowUp(double reported, const OverlapPeak& peak, const Particles& p,
+                                  const std::vector<Wall>& walls) {
+    const std::string head = fmt::format("an overlap reached {:.3g} radii", reported);
+    if (peak.overRadius <= 0)
+        return head +
+               " at the last force evaluation; in the current positions no particles overlap";
+    if (std::abs(peak.overRadius - reported) <= 1e-6 * reported)
+        return head + ", " + describeOverlap(peak, p, walls);
+    return fmt::format("{} at the last force evaluation; in the current positions the largest is "
+                       "{:.3g} radii, {}",
+                       head, peak.overRadius, describeOverlap(peak, p, walls));
+}
+
 std::string describeNonFiniteParticle(const Particles& p) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         const Vec3 &x = p.position[i], &v = p.velocity[i];

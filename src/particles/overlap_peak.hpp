@@ -26,6 +26,15 @@ OverlapPeak largestOverlap(const Particles& p, const std::vector<Wall>& walls);
 std::string describeOverlap(const OverlapPeak& peak, const Particles& p,
                             const std::vector<Wall>& walls);
 
+// A blow-up's whole overlap clause. `reported` is the figure of the last force evaluation; the
+// place comes from `peak`, searched in the current positions, which the step that blew up may
+// have moved on. Where the two differ the clause gives both, so it never reads as a contradiction:
+// "an overlap reached 1.3 radii, between particles …", or "… at the last force evaluation; in
+// the current positions the largest is 0.8 radii, between …", or "…; in the current positions
+// no particles overlap".
+std::string describeOverlapBlowUp(double reported, const OverlapPeak& peak, const Particles& p,
+                                  const std::vector<Wall>& walls);
+
 // "particle 12 (position (…) m, velocity (…) m/s)" for the first particle with a non-finite
 // position or velocity; "" where all are finite.
 std::string describeNonFiniteParticle(const Particles& p);
