@@ -62,6 +62,135 @@ TEST(NeighborList, EqualsBruteForceOnRandomConfigurations) {
     }
 }
 
+// The exact rebuild test: particles that rattle beyond skin/2 do not call for a rebuild as long
+// as every pair that touches is listed; an unlisted pair that touches does, and so does a
+// particle that moved a full skin. Whenever it says no, every touching pair is listed.
+TEST(NeighborList, RebuildsExactlyWhenAPairCouldBeMissing) {
+    const double skin = 0.4 * r;
+    Particles p = cluster(500, 4, 0.3);
+    // Particle 1 just outside particle 0's reach: 1.05 skin between their surfaces.
+    const Vec3 e{1, 0, 0};
+    p.position[1] = p.position[0] + (2 * r + 1.05 * skin) * e;
+    NeighborList list;
+    list.setSkin(skin);
+    list.build(p);
+    const std::vector<Vec3> x0 = p.position;
+    ASSERT_FALSE(list.listed(0, 1));
+    EXPECT_FALSE(list.needsRebuild(p));
+    // Towards each other by 0.8 and 0.3 skin: they touch, so rebuild; by 0.8 and 0.2 they
+    // do not, and the list stays (the usual test would have rebuilt for the 0.8).
+    p.position[0] = x0[0] + 0.8 * skin * e, p.position[1] = x0[1] - 0.3 * skin * e;
+    EXPECT_TRUE(list.needsRebuild(p));
+    p.position[1] = x0[1] - 0.2 * skin * e;
+    EXPECT_FALSE(list.needsRebuild(p));
+    // Beyond the full skin, away from 1, touching nothing new: still no rebuild of the list.
+    p.position = x0;
+    p.position[0] = x0[0] - 1.3 * skin * e;
+    EXPECT_FALSE(list.needsRebuild(p)) << "(unless it touches an unlisted particle there)";
+    // A listed pair pushed into each other by 0.9 skin each: no rebuild.
+    p.position = x0;
+    std::uint32_t i = 2;
+    while (list.offset[i + 1] == list.offset[i]) ++i;
+    const std::uint32_t j = list.neighbor[list.offset[i]];
+    const Vec3 ij = (x0[j] - x0[i]) / norm(x0[j] - x0[i]);
+    p.position[i] += 0.9 * skin * ij, p.position[j] -= 0.9 * skin * ij;
+    EXPECT_FALSE(list.needsRebuild(p));
+    // Random trials. Even ones: one particle moves 0.9 skin and the rest up to 0.05 skin, which
+    // never needs a rebuild. Odd ones: a particle and its nearest unlisted one move 0.6 skin
+    // towards each other, which needs one exactly when they then touch. Whenever no rebuild is
+    // called for, every touching pair is in the list (brute force).
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int kept = 0, touching = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        p.position = x0;
+        list.build(p);
+        const std::uint32_t first = std::uint32_t(trial * 37) % std::uint32_t(p.size());
+        bool expected = false;
+        if (trial % 2 == 0) {
+            for (std::size_t k = 0; k < p.size(); ++k) {
+                Vec3 d{u(rng), u(rng), u(rng)};
+                d = d / norm(d);
+                p.position[k] += (k == first ? 0.9 : 0.05 * std::abs(u(rng))) * skin * d;
+            }
+        } else {
+            std::uint32_t near = first;
+            double best = 1e300;
+            for (std::uint32_t k = 0; k < p.size(); ++k)
+                if (k != first && !list.listed(std::min(k, first), std::max(k, first)) &&
+                    norm(x0[k] - x0[first]) < best)
+                    best = norm(x0[k] - x0[first]), near = k;
+            const Vec3 d = (x0[near] - x0[first]) / best;
+            p.position[first] += 0.6 * skin * d, p.position[near] -= 0.6 * skin * d;
+            expected = best - 1.2 * skin < 2 * r;
+            touching += expected;
+        }
+        const bool rebuild = list.needsRebuild(p);
+        EXPECT_EQ(rebuild, expected) << "trial " << trial;
+        if (rebuild) continue;
+        ++kept;
+        for (const auto& [pi, pj] : bruteForcePairs(p, 0.0))
+            ASSERT_TRUE(list.listed(pi, pj))
+                << "touching pair " << pi << ", " << pj << " missing, trial " << trial;
+    }
+    EXPECT_GT(touching, 5); // both outcomes of the odd trials occurred
+    EXPECT_GT(kept, 55);
+}
+
+// A gas of fast particles in a walled box, bouncing off each other and the walls, cohesive and
+// with friction: the exact test's rebuilds, far fewer than the usual test's, give the same
+// trajectory to the bit as a list rebuilt before every step.
+TEST(NeighborList, FastParticlesMeetAndHitWallsAsWithARebuildEveryStep) {
+    Material m = tableTwoMaterial();
+    const double dt = 0.2 * m.rayleighTime(r), box = 12 * r;
+    auto gas = [&] {
+        Particles p;
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> u(-1, 1);
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                for (int c = 0; c < 3; ++c)
+                    p.add({(2 + 4 * a) * r, (2 + 4 * b) * r, (2 + 4 * c) * r},
+                          {u(rng), u(rng), u(rng)}, r, 2000);
+        return p;
+    };
+    auto walls = boxWalls({0, 0, 0}, {box, box, box}, true, true);
+    Dem a(gas(), m, walls, dt, 0.4 * r), b(gas(), m, walls, dt, 0.4 * r);
+    long wallTouches = 0;
+    for (int s = 0; s < 40000; ++s) {
+        b.neighbors().build(b.particles());
+        a.step(), b.step();
+        for (const auto& x : a.particles().position)
+            wallTouches += x.x < r || x.y < r || x.z < r || x.x > box - r;
+    }
+    EXPECT_GT(wallTouches, 100);
+    EXPECT_LT(a.neighbors().builds(), 40000 / 4);
+    for (std::size_t k = 0; k < a.particles().size(); ++k) {
+        ASSERT_EQ(a.particles().position[k].x, b.particles().position[k].x) << k;
+        ASSERT_EQ(a.particles().position[k].z, b.particles().position[k].z) << k;
+        ASSERT_EQ(a.particles().velocity[k].y, b.particles().velocity[k].y) << k;
+    }
+}
+
+// Skipping the rebuilds the exact test allows changes nothing: a collapsing cluster and a
+// copy whose list is rebuilt before every step stay the same to the bit.
+TEST(NeighborList, FewerRebuildsGiveTheSameTrajectory) {
+    Material m = tableTwoMaterial();
+    const double dt = 0.2 * m.rayleighTime(r);
+    Dem a(cluster(300, 7), m, {}, dt, 0.2 * r), b(cluster(300, 7), m, {}, dt, 0.2 * r);
+    a.body.centralAcceleration = b.body.centralAcceleration = 3000;
+    for (int s = 0; s < 3000; ++s) {
+        b.neighbors().build(b.particles());
+        a.step(), b.step();
+    }
+    EXPECT_LT(a.neighbors().builds(), 1000);
+    for (std::size_t k = 0; k < a.particles().size(); ++k) {
+        ASSERT_EQ(a.particles().position[k].x, b.particles().position[k].x) << k;
+        ASSERT_EQ(a.particles().position[k].y, b.particles().position[k].y) << k;
+        ASSERT_EQ(a.particles().velocity[k].z, b.particles().velocity[k].z) << k;
+    }
+}
+
 TEST(ContactHistory, SurvivesRebuildAndIsDroppedWhenTheContactOpens) {
     auto dem = collapsed(300, 3000);
     auto& nl = dem->neighbors();

@@ -46,7 +46,11 @@ TEST(WallCandidates, FastParticleHitsTheWallAcrossRebuilds) {
         maxOverlap = std::max(maxOverlap, r - dem.particles().position[0].z);
         ASSERT_LT(dem.steps(), 200000);
     }
-    EXPECT_GT(dem.neighbors().builds(), 50); // it crossed many builds on its way
+    // Far from the wall at the first build, it reached it after moving 11 r: the list was
+    // rebuilt a few times (the build's cells reach only so far), not at every 0.1 r as the usual
+    // skin/2 test would (~110), and the first touch of the wall rebuilt it too.
+    EXPECT_GE(dem.neighbors().builds(), 2);
+    EXPECT_LT(dem.neighbors().builds(), 20);
     const double mass = dem.particles().mass[0];
     const double expected =
         std::pow(15.0 * mass * v * v / (8.0 * m.effectiveModulus() * std::sqrt(r)), 0.4);
@@ -69,22 +73,37 @@ TEST(WallCandidates, AMovedWallActsAtOnce) {
     EXPECT_NEAR(dem.particles().force[0].z / hertz, 1.0, 1e-12);
 }
 
-// The list is rebuilt at the first step where some particle is more than skin/2 from where it
-// was at the last build: a free particle at 0.3 m/s with dt = 1e-7 s and skin = 2 um moves
-// 3e-8 m a step, so every 34th step (1e-6 / 3e-8 = 33.3).
-TEST(Rebuild, HappensWhenAParticleHasMovedHalfTheSkin) {
+// The list is rebuilt when a pair it lacks comes into contact, not at every skin/2 that a
+// particle travels: particle 0, at 0.3 m/s with dt = 1e-7 s (3e-8 m a step), starts 3 skins
+// (6 um) from particle 1. It passes skin/2 at step 34 and the full skin at step 67 with the list
+// unchanged; the step on which the two touch (the 201st: 6e-6 / 3e-8 = 200) rebuilds, and the
+// collision then is the one a list rebuilt before every step gives, to the bit.
+TEST(Rebuild, HappensWhenAnUnlistedPairTouches) {
     const Material m = elasticMaterial();
-    Particles p;
-    p.add({0, 0, 0}, {0.3, 0, 0}, r, m.density);
-    p.add({0, 10 * r, 0}, {}, r, m.density);
-    Dem dem(std::move(p), m, {}, 1e-7, 2e-6);
+    auto pair = [&] {
+        Particles p;
+        p.add({0, 0, 0}, {0.3, 0, 0}, r, m.density);
+        p.add({2 * r + 6e-6, 0, 0}, {}, r, m.density);
+        return p;
+    };
+    Dem dem(pair(), m, {}, 1e-7, 2e-6), every(pair(), m, {}, 1e-7, 2e-6);
     EXPECT_EQ(dem.neighbors().builds(), 1);
-    for (int s = 0; s < 33; ++s) dem.step();
-    EXPECT_EQ(dem.neighbors().builds(), 1);
-    dem.step();
+    EXPECT_EQ(dem.neighbors().pairs(), 0u);
+    int touched = 0;
+    for (int s = 1; s <= 400; ++s) {
+        every.neighbors().build(every.particles());
+        dem.step(), every.step();
+        const double gap = norm(dem.particles().position[1] - dem.particles().position[0]) - 2 * r;
+        if (gap < 0 && !touched) touched = s;
+        if (!touched) {
+            ASSERT_EQ(dem.neighbors().builds(), 1) << "step " << s;
+        }
+        ASSERT_EQ(dem.particles().position[0].x, every.particles().position[0].x) << s;
+        ASSERT_EQ(dem.particles().velocity[1].x, every.particles().velocity[1].x) << s;
+    }
+    EXPECT_EQ(touched, 201);
     EXPECT_EQ(dem.neighbors().builds(), 2);
-    for (int s = 0; s < 34 * 9; ++s) dem.step();
-    EXPECT_EQ(dem.neighbors().builds(), 11);
+    EXPECT_GT(dem.particles().velocity[1].x, 0.25); // the collision happened (elastic: ~0.3)
 }
 
 // Three threads (more than there are cores here) split the particles in three ranges; the

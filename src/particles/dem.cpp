@@ -36,11 +36,12 @@ double Dem::kineticEnergy() const {
     return e;
 }
 
-// Velocity Verlet. The first half kick, the drift and the rebuild test (has any particle moved
-// more than skin/2 since the list was built?) share one pass; the second half kick is done
-// inside the force evaluation, as soon as a particle's force is complete. When no rebuild is
-// due (most steps) the drift and the force evaluation run in one parallel region, so a step
-// costs one fork and two barriers.
+// Velocity Verlet. The first half kick, the drift and the first rebuild test (has any particle
+// moved more than skin/2 since the list was built?) share one pass; only then does the exact
+// test run (NeighborList::mustRebuild). The second half kick is done inside the force
+// evaluation, as soon as a particle's force is complete. When no rebuild is due (most steps)
+// the drift and the force evaluation run in one parallel region, so a step costs one fork and
+// two barriers (three when some particle is beyond skin/2).
 void Dem::step() {
     const std::size_t n = p_.size();
     const bool mayRebuild = list_.positionsAtBuild().size() != n || list_.builds() == 0;
@@ -56,7 +57,7 @@ void Dem::step() {
                 rebuild = 1;
             }
         }
-        if (rebuild) list_.build(p_);
+        if (rebuild && (mayRebuild || mustRebuild())) list_.build(p_);
         forces(true);
     } else {
         ForcePass pass = prepareForces();
@@ -69,6 +70,9 @@ void Dem::step() {
                 rebuild = 1;
             }
 #pragma omp barrier
+#pragma omp single
+            if (rebuild) rebuild = mustRebuild();
+            // (the single's implicit barrier publishes its answer)
             int again;
 #pragma omp atomic read
             again = rebuild;
@@ -83,6 +87,28 @@ void Dem::step() {
         }
     }
     ++steps_;
+}
+
+bool Dem::mustRebuild() const {
+    if (list_.mustRebuild(p_)) return true;
+    // Pairs are settled; a mover beyond the full skin may have reached a wall it was not near
+    // at the build (the candidates are those within r + skin then).
+    const std::size_t n = p_.size();
+    const double skin2 = list_.skin() * list_.skin();
+    const auto& xb = list_.positionsAtBuild();
+    bool wallsMoved = wallsAtRefresh_.size() != walls_.size() || nearWall_.size() != n;
+    for (std::size_t w = 0; !wallsMoved && w < walls_.size(); ++w)
+        wallsMoved = norm2(walls_[w].point - wallsAtRefresh_[w].first) != 0.0 ||
+                     norm2(walls_[w].normal - wallsAtRefresh_[w].second) != 0.0;
+    for (const std::uint32_t i : list_.movers()) {
+        const Vec3 x = p_.position[i];
+        if (norm2(x - xb[i]) < skin2) continue;
+        if (wallsMoved) return true; // the candidates will be taken again, from xb
+        if (nearWall_[i]) continue;
+        for (const auto& wall : walls_)
+            if (dot(x - wall.point, wall.normal) < p_.radius[i]) return true;
+    }
+    return false;
 }
 
 bool Dem::drift(std::size_t begin, std::size_t end) {
@@ -182,8 +208,8 @@ void Dem::refreshWallCandidates() {
     for (auto& wall : walls_) {
         wallsAtRefresh_.push_back({wall.point, wall.normal});
         for (std::size_t i = 0; i < n; ++i) {
-            // Until the next build a particle moves at most skin/2 (and the wall not at all),
-            // so one farther than r + skin cannot touch it: it has no contact state either.
+            // One farther than r + skin cannot touch it before it has moved a full skin, and
+            // then mustRebuild checks it against the walls: it has no contact state either.
             if (dot(x[i] - wall.point, wall.normal) < p_.radius[i] + skin)
                 nearWall_[i] = 1;
             else if (wall.flags[i])

@@ -88,7 +88,8 @@ class Dem {
     ForcePass prepareForces();
     void threadForces(const ForcePass& pass, int t, int nt, bool kick);
     void finishDiagnostics(const ForcePass& pass);
-    bool drift(std::size_t begin, std::size_t end); // true: some particle left its skin
+    bool drift(std::size_t begin, std::size_t end); // true: some particle beyond skin/2
+    bool mustRebuild() const; // the exact test: NeighborList::mustRebuild, and the walls
     void refreshWallCandidates();
 
     Particles p_;

@@ -15,13 +15,66 @@ bool NeighborList::needsRebuild(const Particles& p) const {
     const std::size_t n = p.size();
     if (positionAtBuild_.size() != n || builds_ == 0) return true;
     const double limit2 = 0.25 * skin_ * skin_;
-    int rebuild = 0;
+    int beyondHalf = 0;
     const Vec3* x = p.position.data();
     const Vec3* x0 = positionAtBuild_.data();
-#pragma omp parallel for schedule(static) reduction(| : rebuild) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) reduction(| : beyondHalf) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i)
-        if (norm2(x[i] - x0[i]) > limit2) rebuild = 1;
-    return rebuild != 0;
+        if (norm2(x[i] - x0[i]) > limit2) beyondHalf = 1;
+    return beyondHalf != 0 && mustRebuild(p);
+}
+
+bool NeighborList::listed(std::uint32_t i, std::uint32_t j) const {
+    return std::binary_search(neighbor.begin() + offset[i], neighbor.begin() + offset[i + 1], j);
+}
+
+bool NeighborList::mustRebuild(const Particles& p) const {
+    const std::size_t n = p.size();
+    if (positionAtBuild_.size() != n || builds_ == 0) return true;
+    const Vec3* x = p.position.data();
+    const Vec3* x0 = positionAtBuild_.data();
+    const double* r = p.radius.data();
+    const double half2 = 0.25 * skin_ * skin_;
+    double most2 = 0;
+    movers_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double d2 = norm2(x[i] - x0[i]);
+        // (a NaN fails the test below and rebuilds; the build then reports it)
+        if (!(d2 <= most2)) most2 = d2;
+        if (d2 > half2) movers_.push_back(std::uint32_t(i));
+    }
+    if (!std::isfinite(most2)) return true;
+    // Beyond this many movers the search would cost more than a rebuild saves.
+    constexpr std::size_t kMostMovers = 128;
+    if (movers_.size() > kMostMovers) return true;
+    // An unlisted pair that touches now has d_i + d_j >= skin, so one of the two is a mover;
+    // the other's position at the build lies within r_i + r_j + d_j <= 2 r_max + max d of the
+    // mover's position now: m cells of the build around it (one while max d < skin).
+    const int m = int(std::ceil((twoMaxRadius_ + std::sqrt(most2)) * cellInverse_));
+    if (m > 2) return true;
+    auto moved = [&](std::size_t j) { return std::sqrt(norm2(x[j] - x0[j])); };
+    const int* nc = cellCount_;
+    for (const std::uint32_t i : movers_) {
+        const double di = moved(i);
+        int c[3];
+        for (int a = 0; a < 3; ++a)
+            c[a] = std::min(nc[a] - 1, std::max(0, int((x[i][a] - cellOrigin_[a]) * cellInverse_)));
+        for (int k = std::max(0, c[2] - m); k <= std::min(nc[2] - 1, c[2] + m); ++k)
+            for (int jy = std::max(0, c[1] - m); jy <= std::min(nc[1] - 1, c[1] + m); ++jy)
+                for (int ix = std::max(0, c[0] - m); ix <= std::min(nc[0] - 1, c[0] + m); ++ix) {
+                    const std::size_t cell =
+                        ix + std::size_t(nc[0]) * (jy + std::size_t(nc[1]) * k);
+                    for (std::uint32_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
+                        const std::uint32_t j = sorted_[s];
+                        if (j == i) continue;
+                        const double rs = r[i] + r[j];
+                        if (norm2(x[i] - x[j]) >= rs * rs) continue; // not touching
+                        if (di + moved(j) < skin_) continue;         // listed, by the skin
+                        if (!listed(std::min(i, j), std::max(i, j))) return true;
+                    }
+                }
+    }
+    return false;
 }
 
 void NeighborList::build(const Particles& p) {
@@ -43,10 +96,11 @@ void NeighborList::build(const Particles& p) {
     const double cutoff = 2.0 * p.maxRadius() + skin_;
     if (!(cutoff > 0.0) || !std::isfinite(hi.x - lo.x + hi.y - lo.y + hi.z - lo.z))
         throw std::runtime_error("neighbour list: particle positions are not finite");
-    int nc[3];
+    int* nc = cellCount_;
     for (int c = 0; c < 3; ++c)
         nc[c] = std::max(1, std::min(1024, int((hi[c] - lo[c]) / cutoff) + 1));
     const double inv = 1.0 / cutoff;
+    cellOrigin_ = lo, cellInverse_ = inv, twoMaxRadius_ = 2.0 * p.maxRadius();
     const std::size_t ncell = std::size_t(nc[0]) * nc[1] * nc[2];
     cellStart_.assign(ncell + 1, 0);
     cellOf_.resize(n);
