@@ -19,7 +19,7 @@ fig, ax = plt.subplots(figsize=(4.5, 3.4))
 for lv in ls:
     pts = sorted((float(r[x][i]) / xref, float(r[y][i])) for i in done if lv is None or float(r[lines][i]) == lv)
     if pts:
-        label = None if lv is None else f"{llabel} = {lv / lref:g}"
+        label = None if lv is None else f"{llabel} = {lv / lref:.3g}"
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
 ax.set_xscale("log")
 ax.set_xlabel(xlabel)
@@ -62,9 +62,9 @@ for i in range(len(r["run"])):
     else:
         a.text(0.5, 0.5, "missing", ha="center", va="center", fontsize=7, transform=a.transAxes)
     if row == 0:
-        a.set_title(f"{xlabel} = {float(r[x][i]) / xref:g}", fontsize=7)
+        a.set_title(f"{xlabel} = {float(r[x][i]) / xref:.3g}", fontsize=7)
     if col == 0 and lines:
-        a.set_ylabel(f"{llabel} = {float(r[lines][i]) / lref:g}", fontsize=7)
+        a.set_ylabel(f"{llabel} = {float(r[lines][i]) / lref:.3g}", fontsize=7)
 fig.suptitle(f"cross-sections (slab of two diameters through the centre of mass); number: {y.replace('_', ' ')}",
              fontsize=7)
 fig.tight_layout()
