@@ -2,6 +2,8 @@
 
 #include "particles/particles.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -118,45 +120,55 @@ void NeighborList::build(const Particles& p) {
     count_.assign(cellStart_.begin(), cellStart_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) sorted_[count_[cellOf_[i]]++] = std::uint32_t(i);
 
-    // Two passes over the stencil (count, then fill) so the list is built in parallel into one
-    // contiguous array, in a deterministic order independent of the thread count.
+    // The particles' positions and radii in cell order, so that the stencil reads them in runs.
+    cellX_.resize(n), cellR_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) cellX_[s] = x[sorted_[s]], cellR_[s] = r[sorted_[s]];
+
+    // One pass over the stencil: each thread lists its own contiguous range of particles into
+    // its own buffer, then copies it into place. The list is the same on any thread count.
     offset.assign(n + 1, 0);
-    auto visit = [&](std::size_t i, auto&& emit) {
+    auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out) {
         const int ci = cellOf_[i] % nc[0], cj = (cellOf_[i] / nc[0]) % nc[1],
                   ck = cellOf_[i] / (nc[0] * nc[1]);
-        for (int dk = -1; dk <= 1; ++dk) {
-            const int k = ck + dk;
-            if (k < 0 || k >= nc[2]) continue;
-            for (int dj = -1; dj <= 1; ++dj) {
-                const int j = cj + dj;
-                if (j < 0 || j >= nc[1]) continue;
-                for (int di = -1; di <= 1; ++di) {
-                    const int ii = ci + di;
-                    if (ii < 0 || ii >= nc[0]) continue;
-                    const std::size_t cell = ii + std::size_t(nc[0]) * (j + std::size_t(nc[1]) * k);
-                    for (std::uint32_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
-                        const std::uint32_t jj = sorted_[s];
-                        if (jj <= i) continue;
-                        const double cut = r[i] + r[jj] + skin_;
-                        if (norm2(x[i] - x[jj]) < cut * cut) emit(jj);
-                    }
+        const Vec3 xi = x[i];
+        const double ri = r[i] + skin_;
+        for (int k = std::max(0, ck - 1); k <= std::min(nc[2] - 1, ck + 1); ++k)
+            for (int j = std::max(0, cj - 1); j <= std::min(nc[1] - 1, cj + 1); ++j) {
+                // The three cells along x are contiguous in cell order: one run.
+                const std::size_t row = std::size_t(nc[0]) * (j + std::size_t(nc[1]) * k);
+                const std::uint32_t
+                    sBegin = cellStart_[row + std::size_t(std::max(0, ci - 1))],
+                    sEnd = cellStart_[row + std::size_t(std::min(nc[0] - 1, ci + 1)) + 1];
+                for (std::uint32_t s = sBegin; s < sEnd; ++s) {
+                    const std::uint32_t jj = sorted_[s];
+                    if (jj <= i) continue;
+                    const double cut = ri + cellR_[s];
+                    if (norm2(xi - cellX_[s]) < cut * cut) out.push_back(jj);
                 }
             }
-        }
     };
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t c = 0;
-        visit(i, [&](std::uint32_t) { ++c; });
-        offset[i + 1] = c;
-    }
-    for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
-    neighbor.resize(offset[n]);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t k = offset[i];
-        visit(i, [&](std::uint32_t j) { neighbor[k++] = j; });
-        std::sort(neighbor.begin() + offset[i], neighbor.begin() + offset[i + 1]);
+    const int maxThreads = omp_get_max_threads();
+    if (int(threadPairs_.size()) < maxThreads) threadPairs_.resize(std::size_t(maxThreads));
+#pragma omp parallel if (n >= kParallelMin)
+    {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        const std::size_t begin = n * std::size_t(t) / std::size_t(nt),
+                          end = n * std::size_t(t + 1) / std::size_t(nt);
+        std::vector<std::uint32_t>& out = threadPairs_[std::size_t(t)];
+        out.clear();
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t first = out.size();
+            visit(i, out);
+            std::sort(out.begin() + std::ptrdiff_t(first), out.end());
+            offset[i + 1] = std::uint32_t(out.size() - first);
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+            neighbor.resize(offset[n]);
+        }
+        std::copy(out.begin(), out.end(), neighbor.begin() + std::ptrdiff_t(offset[begin]));
     }
 
     // Carry contact state over: both lists hold i's neighbours sorted, so a merge finds them.

@@ -52,6 +52,9 @@ class NeighborList {
     std::vector<Vec3> positionAtBuild_;
     // Scratch reused between builds, so a rebuild allocates nothing once sizes settle.
     std::vector<std::uint32_t> cellStart_, cellOf_, sorted_, count_;
+    std::vector<Vec3> cellX_;                             // positions in cell order
+    std::vector<double> cellR_;                           // radii in cell order
+    std::vector<std::vector<std::uint32_t>> threadPairs_; // each thread's part of the list
     std::vector<std::uint32_t> oldOffset_, oldNeighbor_;
     std::vector<Vec3> oldShear_;
     std::vector<std::uint8_t> oldFlags_;
