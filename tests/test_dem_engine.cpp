@@ -87,6 +87,12 @@ TEST(NeighborList, RebuildsExactlyWhenAPairCouldBeMissing) {
     p.position = x0;
     p.position[0] = x0[0] - 1.3 * skin * e;
     EXPECT_FALSE(list.needsRebuild(p)) << "(unless it touches an unlisted particle there)";
+    // A particle gone NaN (beside one beyond skin/2, which calls for the test): rebuild, so
+    // that the build reports it.
+    p.position = x0;
+    p.position[0] = x0[0] + 0.6 * skin * e;
+    p.position[7].y = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(list.needsRebuild(p));
     // A listed pair pushed into each other by 0.9 skin each: no rebuild.
     p.position = x0;
     std::uint32_t i = 2;

@@ -41,11 +41,10 @@ bool NeighborList::mustRebuild(const Particles& p) const {
     movers_.clear();
     for (std::size_t i = 0; i < n; ++i) {
         const double d2 = norm2(x[i] - x0[i]);
-        // (a NaN fails the test below and rebuilds; the build then reports it)
-        if (!(d2 <= most2)) most2 = d2;
+        if (!std::isfinite(d2)) return true; // rebuild: the build then reports it
+        most2 = std::max(most2, d2);
         if (d2 > half2) movers_.push_back(std::uint32_t(i));
     }
-    if (!std::isfinite(most2)) return true;
     // Beyond this many movers the search would cost more than a rebuild saves.
     constexpr std::size_t kMostMovers = 128;
     if (movers_.size() > kMostMovers) return true;
