@@ -143,6 +143,67 @@ TEST(NeighborList, RebuildsExactlyWhenAPairCouldBeMissing) {
     EXPECT_GT(kept, 55);
 }
 
+// The list of particles of mixed radii is the brute force's, and the same, pair for pair and in
+// the same order, on one, two and three threads (each lists its range into its own buffer).
+TEST(NeighborList, MixedRadiiTheSameOnAnyThreadCount) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    Particles p;
+    for (int k = 0; k < 800; ++k)
+        p.add({2e-4 * u(rng), 2e-4 * u(rng), 1e-4 * u(rng)}, {}, r * (0.5 + u(rng)), 2000);
+    const double skin = 0.3 * r;
+    std::vector<std::uint32_t> offset, neighbor;
+    for (int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        NeighborList list;
+        list.setSkin(skin);
+        list.build(p);
+        if (threads == 1) {
+            offset = list.offset, neighbor = list.neighbor;
+            std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+            for (std::size_t i = 0; i < p.size(); ++i)
+                for (auto k = list.offset[i]; k < list.offset[i + 1]; ++k)
+                    got.insert({std::uint32_t(i), list.neighbor[k]});
+            const auto ref = bruteForcePairs(p, skin);
+            EXPECT_GT(ref.size(), 1000u);
+            EXPECT_EQ(std::set(ref.begin(), ref.end()), got);
+        } else {
+            EXPECT_EQ(list.offset, offset) << threads << " threads";
+            EXPECT_EQ(list.neighbor, neighbor) << threads << " threads";
+        }
+    }
+    omp_set_num_threads(1);
+}
+
+// A floor lowered a little at every step, with particles pressed onto it sliding along it:
+// once the floor has gone down by more than the skin since the build, the particles are far
+// from where they were built, but their wall contacts (friction history, dry bonds) must stay,
+// as with a list rebuilt before every step.
+TEST(WallCandidates, ALoweredFloorKeepsTheContactsOfParticlesThatFollowIt) {
+    Material m = tableTwoMaterial();
+    const double dt = 0.2 * m.rayleighTime(r);
+    auto row = [&] {
+        Particles p;
+        for (int k = 0; k < 8; ++k) p.add({3 * k * r, 0, 0.9 * r}, {0.02, 0.01 * k, 0}, r, 2000);
+        return p;
+    };
+    std::vector<Wall> floor(1);
+    floor[0].point = {0, 0, 0}, floor[0].normal = {0, 0, 1};
+    Dem a(row(), m, floor, dt, 0.4 * r), b(row(), m, floor, dt, 0.4 * r);
+    a.body.gravity = b.body.gravity = {0, 0, -1e5};
+    for (int s = 0; s < 20000; ++s) {
+        a.walls()[0].point.z -= 5e-5 * r, b.walls()[0].point.z -= 5e-5 * r;
+        b.neighbors().build(b.particles());
+        a.step(), b.step();
+    }
+    EXPECT_LT(a.particles().position[0].z, 0.2 * r); // they followed the floor down by ~r
+    for (std::size_t k = 0; k < a.particles().size(); ++k) {
+        ASSERT_EQ(a.particles().position[k].x, b.particles().position[k].x) << k;
+        ASSERT_EQ(a.particles().velocity[k].y, b.particles().velocity[k].y) << k;
+        ASSERT_EQ(a.walls()[0].shear[k].x, b.walls()[0].shear[k].x) << k;
+    }
+}
+
 // A gas of fast particles in a walled box, bouncing off each other and the walls, cohesive and
 // with friction: the exact test's rebuilds, far fewer than the usual test's, give the same
 // trajectory to the bit as a list rebuilt before every step.

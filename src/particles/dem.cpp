@@ -96,14 +96,16 @@ bool Dem::mustRebuild() const {
     const std::size_t n = p_.size();
     const double skin2 = list_.skin() * list_.skin();
     const auto& xb = list_.positionsAtBuild();
-    bool wallsMoved = wallsAtRefresh_.size() != walls_.size() || nearWall_.size() != n;
+    // Candidates not taken for these walls and this build yet: they will be, after the drift.
+    bool wallsMoved = wallsAtRefresh_.size() != walls_.size() || nearWall_.size() != n ||
+                      wallCandidatesBuild_ != list_.builds();
     for (std::size_t w = 0; !wallsMoved && w < walls_.size(); ++w)
         wallsMoved = norm2(walls_[w].point - wallsAtRefresh_[w].first) != 0.0 ||
                      norm2(walls_[w].normal - wallsAtRefresh_[w].second) != 0.0;
     for (const std::uint32_t i : list_.movers()) {
         const Vec3 x = p_.position[i];
         if (norm2(x - xb[i]) < skin2) continue;
-        if (wallsMoved) return true; // the candidates will be taken again, from xb
+        if (wallsMoved) return true;
         if (nearWall_[i]) continue;
         for (const auto& wall : walls_)
             if (dot(x - wall.point, wall.normal) < p_.radius[i]) return true;
@@ -203,14 +205,20 @@ void Dem::refreshWallCandidates() {
     nearWall_.assign(n, 0);
     wallsAtRefresh_.clear();
     const auto& xb = list_.positionsAtBuild();
-    const Vec3* x = xb.size() == n ? xb.data() : p_.position.data();
+    const Vec3* x = p_.position.data();
+    const Vec3* x0 = xb.size() == n ? xb.data() : x;
     const double skin = list_.skin();
     for (auto& wall : walls_) {
         wallsAtRefresh_.push_back({wall.point, wall.normal});
         for (std::size_t i = 0; i < n; ++i) {
-            // One farther than r + skin cannot touch it before it has moved a full skin, and
-            // then mustRebuild checks it against the walls: it has no contact state either.
-            if (dot(x[i] - wall.point, wall.normal) < p_.radius[i] + skin)
+            // One farther than r + skin, both where it was at the build and where it is now,
+            // cannot touch the wall before it has moved a full skin from the build, and then
+            // mustRebuild checks it against the walls: it has no contact state either. (Where
+            // it is now counts too: a particle may be far from its build position, and a
+            // moved wall may have followed it.)
+            const double reach = p_.radius[i] + skin;
+            if (dot(x0[i] - wall.point, wall.normal) < reach ||
+                dot(x[i] - wall.point, wall.normal) < reach)
                 nearWall_[i] = 1;
             else if (wall.flags[i])
                 wall.flags[i] = 0, wall.shear[i] = Vec3{};

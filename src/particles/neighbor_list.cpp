@@ -51,8 +51,9 @@ bool NeighborList::mustRebuild(const Particles& p) const {
     // An unlisted pair that touches now has d_i + d_j >= skin, so one of the two is a mover;
     // the other's position at the build lies within r_i + r_j + d_j <= 2 r_max + max d of the
     // mover's position now: m cells of the build around it (one while max d < skin).
-    const int m = int(std::ceil((twoMaxRadius_ + std::sqrt(most2)) * cellInverse_));
-    if (m > 2) return true;
+    const double cellsOut = std::ceil((twoMaxRadius_ + std::sqrt(most2)) * cellInverse_);
+    if (!(cellsOut <= 2.0)) return true;
+    const int m = int(cellsOut);
     auto moved = [&](std::size_t j) { return std::sqrt(norm2(x[j] - x0[j])); };
     const int* nc = cellCount_;
     for (const std::uint32_t i : movers_) {
@@ -130,7 +131,7 @@ void NeighborList::build(const Particles& p) {
         const int ci = cellOf_[i] % nc[0], cj = (cellOf_[i] / nc[0]) % nc[1],
                   ck = cellOf_[i] / (nc[0] * nc[1]);
         const Vec3 xi = x[i];
-        const double ri = r[i] + skin_;
+        const double ri = r[i];
         for (int k = std::max(0, ck - 1); k <= std::min(nc[2] - 1, ck + 1); ++k)
             for (int j = std::max(0, cj - 1); j <= std::min(nc[1] - 1, cj + 1); ++j) {
                 // The three cells along x are contiguous in cell order: one run.
@@ -141,7 +142,7 @@ void NeighborList::build(const Particles& p) {
                 for (std::uint32_t s = sBegin; s < sEnd; ++s) {
                     const std::uint32_t jj = sorted_[s];
                     if (jj <= i) continue;
-                    const double cut = ri + cellR_[s];
+                    const double cut = ri + cellR_[s] + skin_; // as bruteForcePairs rounds it
                     if (norm2(xi - cellX_[s]) < cut * cut) out.push_back(jj);
                 }
             }
