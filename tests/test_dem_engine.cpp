@@ -206,7 +206,8 @@ TEST(WallCandidates, ALoweredFloorKeepsTheContactsOfParticlesThatFollowIt) {
 
 // A gas of fast particles in a walled box, bouncing off each other and the walls, cohesive and
 // with friction: the exact test's rebuilds, far fewer than the usual test's, give the same
-// trajectory to the bit as a list rebuilt before every step.
+// trajectory to the bit as a list rebuilt before every step, on the plain path and on the one
+// with coupling forces (the drying run's).
 TEST(NeighborList, FastParticlesMeetAndHitWallsAsWithARebuildEveryStep) {
     Material m = tableTwoMaterial();
     const double dt = 0.2 * m.rayleighTime(r), box = 12 * r;
@@ -223,8 +224,17 @@ TEST(NeighborList, FastParticlesMeetAndHitWallsAsWithARebuildEveryStep) {
     };
     auto walls = boxWalls({0, 0, 0}, {box, box, box}, true, true);
     Dem a(gas(), m, walls, dt, 0.4 * r), b(gas(), m, walls, dt, 0.4 * r);
+    // The coupled drying run's path (the callback between the drift and the forces) in the
+    // second half: a weak swirl about the box's centre.
+    auto swirl = [&](double, Particles& p) {
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            const Vec3 d = p.position[k] - Vec3(box / 2, box / 2, box / 2);
+            p.force[k] += 1e-9 / r * Vec3(-d.y, d.x, 0.0);
+        }
+    };
     long wallTouches = 0;
     for (int s = 0; s < 40000; ++s) {
+        if (s == 20000) a.couplingForces = b.couplingForces = swirl;
         b.neighbors().build(b.particles());
         a.step(), b.step();
         for (const auto& x : a.particles().position)
