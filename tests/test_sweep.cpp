@@ -1,5 +1,6 @@
 // The sweep's progress reads how far each run in flight has come from the run's own log,
 // with the parser that lives beside the line's writer (io/progress).
+#include "app/study.hpp"
 #include "io/progress.hpp"
 
 #include <gtest/gtest.h>
@@ -64,4 +65,27 @@ TEST(SweepProgress, TheParserReadsTheLinesProgressWrites) {
     }
     EXPECT_LT(progressFractionOf("drop: 0.0005 m in a 30 x 30 x 30 grid"), 0.0);
     EXPECT_LT(progressFractionOf("liquid 50 % left"), 0.0); // no elapsed: not a progress line
+}
+
+// A study weighs its runs' progress by their work: in the paper's study the capillary step
+// shrinks as sigma^-1/2, so a run at 10 sigma0 weighs about six times one at sigma0/10 (the
+// fluid's share grows tenfold, the DEM's stays), and the wet cohesion changes nothing. A DEM
+// study, whose case type gives no estimate, weighs every run 1.
+TEST(SweepProgress, RunsAreWeighedByTheirWork) {
+    const std::string cases = std::string(GRANULA_SOURCE_DIR) + "/cases/";
+    const Study st = readStudy(cases + "study_surface_tension.toml");
+    ASSERT_EQ(st.runs.size(), 20u);
+    auto work = [&](const std::string& sigma, const std::string& wet) {
+        for (const auto& run : st.runs)
+            if (run.name == "surface_tension-" + sigma + "__cohesion_wet-" + wet) return run.work;
+        ADD_FAILURE() << "no run " << sigma << ", " << wet;
+        return 0.0;
+    };
+    const char* sigmas[] = {"0.000707", "0.0023567", "0.00707", "0.02121", "0.0707"};
+    for (int s = 0; s + 1 < 5; ++s) EXPECT_LT(work(sigmas[s], "0.0"), work(sigmas[s + 1], "0.0"));
+    const double ratio = work("0.0707", "0.0") / work("0.000707", "0.0");
+    EXPECT_GT(ratio, 4.0);
+    EXPECT_LT(ratio, 8.0);
+    EXPECT_EQ(work("0.00707", "0.0"), work("0.00707", "150000.0"));
+    for (const auto& run : readStudy(cases + "study_quick_dem.toml").runs) EXPECT_EQ(run.work, 1.0);
 }

@@ -14,7 +14,7 @@ const std::vector<CaseType>& caseTypes() {
         {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
          declareFluidCase, runFluidCase, infoFluidCase},
         {"drying", "a drop of suspension drying into a granule (fluid + DEM + capillary coupling)",
-         declareDryingCase, runDryingCase, infoDryingCase},
+         declareDryingCase, runDryingCase, infoDryingCase, dryingWork},
     };
     return types;
 }

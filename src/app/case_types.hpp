@@ -24,6 +24,8 @@ struct CaseType {
     void (*declare)(Schema&);
     int (*run)(const Case&, const RunOptions&);
     void (*info)(const Case&);
+    // The run's work in relative units (a study weighs its runs' progress by it); null: 1.
+    double (*work)(const Case&) = nullptr;
 };
 
 const std::vector<CaseType>& caseTypes();
@@ -49,5 +51,6 @@ void infoFluidCase(const Case& c);
 void declareDryingCase(Schema& s);
 int runDryingCase(const Case& c, const RunOptions& o);
 void infoDryingCase(const Case& c);
+double dryingWork(const Case& c);
 
 } // namespace granula

@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -51,6 +52,33 @@ void infoDryingCase(const Case& c) {
     if (c.boolean("evaporation.enabled") && e.d2Slope() < 0)
         fmt::print("  drying time, speed-up {:g}  {:.4g} s, ~{:.3g} DEM steps\n", speedup, tDry,
                    tDry / dt);
+}
+
+// Cell-steps of the fluid plus particle-steps of the DEM, to the d²-law's drying time (or the
+// end time), weighted by what each cost in the paper's study on one thread: 2.5 µs per cell
+// and capillary-limited step (the run takes about twice those steps: the reaction's kick
+// bound), 0.075 µs per particle-step with its coupling forces. Only the ratio matters: a run
+// at 10 sigma0 weighs about 6 times one at sigma0/10.
+double dryingWork(const Case& c) {
+    const Material m = readMaterial(c);
+    const double r = c.real("particles.radius");
+    const auto sphere = dropSphere(c);
+    const double particles = double(caseParticleCount(c, sphere));
+    const double dtDem = demTimeStep(c, m, r);
+    const EvaporationParams e = readEvaporation(c);
+    double t = c.real("simulation.end_time");
+    if (c.boolean("evaporation.enabled") && e.d2Slope() < 0)
+        t = std::min(t, sphere.radius * sphere.radius /
+                            (-e.d2Slope() * c.real("evaporation.speedup")));
+    const Grid g = readFluidGrid(c);
+    const FluidProperties p = readFluidProperties(c);
+    const double rhoBar = 0.5 * (p.liquidDensity + p.gasDensity);
+    const double dtFluid =
+        p.surfaceTension > 0
+            ? c.real("solver.capillary_factor") *
+                  std::sqrt(rhoBar * std::pow(g.dx, 3) / (2 * std::numbers::pi * p.surfaceTension))
+            : 50 * dtDem;
+    return 2.5 * double(g.cells()) * t / dtFluid + 0.075 * particles * t / dtDem;
 }
 
 int runDryingCase(const Case& c, const RunOptions& o) {

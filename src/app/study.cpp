@@ -4,6 +4,8 @@
 #include "core/error.hpp"
 
 #include <fmt/format.h>
+
+#include <cmath>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -204,10 +206,12 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
                                             "same last part, or a repeated row)",
                                             file.string(), st.runs[i].name));
     // Check every run against the base case's schema before anything runs.
-    for (const auto& run : st.runs) {
+    for (auto& run : st.runs) {
         Schema schema;
         try {
-            readCaseFile(st.baseCase, run.overrides(), schema);
+            const auto [type, c] = readCaseFile(st.baseCase, run.overrides(), schema);
+            const double w = type->work ? type->work(c) : 1.0;
+            run.work = std::isfinite(w) && w > 0 ? w : 1.0;
         } catch (const CaseError& e) {
             throw CaseError(e.key(),
                             fmt::format("study {}, run {}: {}", file.string(), run.name, e.what()));

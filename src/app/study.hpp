@@ -13,6 +13,7 @@ struct StudyRun {
     std::string name; // directory name, from the parameter values
     std::vector<std::pair<std::string, std::string>> values; // key, TOML value text
     std::vector<std::string> overrides() const;              // "key=value" for --set
+    double work = 1.0; // relative, from its case type (CaseType::work): weighs its progress
 };
 
 struct StudyPlot {

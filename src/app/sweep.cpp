@@ -255,7 +255,11 @@ int runSweep(const Study& st, const SweepOptions& o) {
         st.file.string(), st.runs.size(), st.runs.size() - todo.size(), todo.size(), jobs, threads);
     std::fflush(stdout); // before the children write
 
+    // The line counts runs, but its per cent and ETA weigh each run by its work: at 10 sigma0
+    // a run takes several times one at sigma0/10.
     Progress progress(double(todo.size()), "runs");
+    double totalWork = 0, finishedWork = 0;
+    for (std::size_t i : todo) totalWork += st.runs[i].work;
     std::map<pid_t, std::size_t> running;
     std::size_t next = 0, finished = 0, failed = 0;
     while (next < todo.size() || !running.empty()) {
@@ -272,10 +276,14 @@ int runSweep(const Study& st, const SweepOptions& o) {
         pid_t pid = 0;
         while ((pid = waitpid(-1, &status, WNOHANG)) == 0) {
             std::this_thread::sleep_for(std::chrono::milliseconds(250));
-            double done = double(finished);
-            for (const auto& [child, index] : running)
-                done += lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
-            progress.update(done, fmt::format("{} running, {} failed", running.size(), failed));
+            double done = double(finished), work = finishedWork;
+            for (const auto& [child, index] : running) {
+                const double f =
+                    lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
+                done += f, work += f * st.runs[index].work;
+            }
+            progress.update(done, work / totalWork,
+                            fmt::format("{} running, {} failed", running.size(), failed));
         }
         if (pid < 0) break;
         const auto it = running.find(pid);
@@ -284,13 +292,14 @@ int runSweep(const Study& st, const SweepOptions& o) {
         const bool ok =
             WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
         ++finished;
+        finishedWork += run.work;
         if (!ok) {
             ++failed;
             fmt::print("\nrun {} failed (see {})\n", run.name,
                        (o.outputDir / run.name / "log.txt").string());
         }
         running.erase(it);
-        progress.update(double(finished),
+        progress.update(double(finished), finishedWork / totalWork,
                         fmt::format("{} running, {} failed", running.size(), failed), true);
     }
     progress.finish();
