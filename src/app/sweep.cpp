@@ -256,10 +256,18 @@ int runSweep(const Study& st, const SweepOptions& o) {
     std::fflush(stdout); // before the children write
 
     // The line counts runs, but its per cent and ETA weigh each run by its work: at 10 sigma0
-    // a run takes several times one at sigma0/10.
+    // a run takes several times one at sigma0/10. A run resumed from its checkpoint counts only
+    // what is left of it (its log says how far it had come), or the first minutes' ETA would
+    // credit this sweep with what an earlier one did.
     Progress progress(double(todo.size()), "runs");
+    std::vector<double> before(st.runs.size(), 0.0);
     double totalWork = 0, finishedWork = 0;
-    for (std::size_t i : todo) totalWork += st.runs[i].work;
+    for (std::size_t i : todo) {
+        const auto log = o.outputDir / st.runs[i].name / "log.txt";
+        if (std::filesystem::exists(o.outputDir / st.runs[i].name / "checkpoint.bin"))
+            before[i] = std::clamp(lastProgressFraction(log), 0.0, 0.99);
+        totalWork += st.runs[i].work * (1 - before[i]);
+    }
     std::map<pid_t, std::size_t> running;
     std::size_t next = 0, finished = 0, failed = 0;
     while (next < todo.size() || !running.empty()) {
@@ -280,7 +288,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
             for (const auto& [child, index] : running) {
                 const double f =
                     lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
-                done += f, work += f * st.runs[index].work;
+                done += f, work += std::max(0.0, f - before[index]) * st.runs[index].work;
             }
             progress.update(done, work / totalWork,
                             fmt::format("{} running, {} failed", running.size(), failed));
@@ -292,7 +300,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
         const bool ok =
             WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
         ++finished;
-        finishedWork += run.work;
+        finishedWork += run.work * (1 - before[it->second]);
         if (!ok) {
             ++failed;
             fmt::print("\nrun {} failed (see {})\n", run.name,
