@@ -1,6 +1,7 @@
 // The sweep's progress reads how far each run in flight has come from the run's own log,
 // with the parser that lives beside the line's writer (io/progress).
 #include "app/study.hpp"
+#include "app/sweep.hpp"
 #include "io/progress.hpp"
 
 #include <gtest/gtest.h>
@@ -88,4 +89,17 @@ TEST(SweepProgress, RunsAreWeighedByTheirWork) {
     EXPECT_LT(ratio, 8.0);
     EXPECT_EQ(work("0.00707", "0.0"), work("0.00707", "150000.0"));
     for (const auto& run : readStudy(cases + "study_quick_dem.toml").runs) EXPECT_EQ(run.work, 1.0);
+}
+
+// The sweep's fraction: runs weighed by their work, a resumed run only for what was left of it.
+TEST(SweepProgress, ResumedRunsCountWhatWasLeftOfThem) {
+    // Two fresh runs, the second three times the work: the first done is a quarter.
+    EXPECT_DOUBLE_EQ(sweepFraction({{1, 0, 1}, {3, 0, 0}}), 0.25);
+    EXPECT_DOUBLE_EQ(sweepFraction({{1, 0, 1}, {3, 0, 0.5}}), 0.625);
+    // A run resumed at 80 % that has just restarted: nothing done yet (not 80 %), and when it
+    // finishes, all of what was left of it.
+    EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 0.8}, {1, 0, 0}}), 0.0);
+    EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 0}}), 0.4 / 1.4);
+    EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 1}}), 1.0);
+    EXPECT_DOUBLE_EQ(sweepFraction({}), 0.0);
 }

@@ -84,6 +84,15 @@ std::map<std::string, std::string> readFlatJson(const std::filesystem::path& fil
 
 } // namespace
 
+double sweepFraction(const std::vector<SweepShare>& shares) {
+    double left = 0, done = 0;
+    for (const auto& s : shares) {
+        left += s.work * (1 - s.before);
+        done += s.work * std::max(0.0, s.now - s.before);
+    }
+    return left > 0 ? done / left : 0.0;
+}
+
 bool runFinished(const std::filesystem::path& runDir) {
     return std::filesystem::exists(runDir / "granule.json");
 }
@@ -260,13 +269,15 @@ int runSweep(const Study& st, const SweepOptions& o) {
     // what is left of it (its log says how far it had come), or the first minutes' ETA would
     // credit this sweep with what an earlier one did.
     Progress progress(double(todo.size()), "runs");
-    std::vector<double> before(st.runs.size(), 0.0);
-    double totalWork = 0, finishedWork = 0;
-    for (std::size_t i : todo) {
-        const auto log = o.outputDir / st.runs[i].name / "log.txt";
-        if (std::filesystem::exists(o.outputDir / st.runs[i].name / "checkpoint.bin"))
-            before[i] = std::clamp(lastProgressFraction(log), 0.0, 0.99);
-        totalWork += st.runs[i].work * (1 - before[i]);
+    std::vector<SweepShare> shares(todo.size());
+    std::map<std::size_t, std::size_t> shareOf; // run index -> its entry in shares
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+        const auto rd = o.outputDir / st.runs[todo[k]].name;
+        shares[k].work = st.runs[todo[k]].work;
+        if (std::filesystem::exists(rd / "checkpoint.bin"))
+            shares[k].before = std::clamp(lastProgressFraction(rd / "log.txt"), 0.0, 0.99);
+        shares[k].now = shares[k].before;
+        shareOf[todo[k]] = k;
     }
     std::map<pid_t, std::size_t> running;
     std::size_t next = 0, finished = 0, failed = 0;
@@ -284,13 +295,15 @@ int runSweep(const Study& st, const SweepOptions& o) {
         pid_t pid = 0;
         while ((pid = waitpid(-1, &status, WNOHANG)) == 0) {
             std::this_thread::sleep_for(std::chrono::milliseconds(250));
-            double done = double(finished), work = finishedWork;
+            double done = double(finished);
             for (const auto& [child, index] : running) {
                 const double f =
                     lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
-                done += f, work += std::max(0.0, f - before[index]) * st.runs[index].work;
+                done += f;
+                SweepShare& sh = shares[shareOf[index]];
+                sh.now = std::max(sh.before, f);
             }
-            progress.update(done, work / totalWork,
+            progress.update(done, sweepFraction(shares),
                             fmt::format("{} running, {} failed", running.size(), failed));
         }
         if (pid < 0) break;
@@ -300,14 +313,14 @@ int runSweep(const Study& st, const SweepOptions& o) {
         const bool ok =
             WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
         ++finished;
-        finishedWork += run.work * (1 - before[it->second]);
+        shares[shareOf[it->second]].now = 1;
         if (!ok) {
             ++failed;
             fmt::print("\nrun {} failed (see {})\n", run.name,
                        (o.outputDir / run.name / "log.txt").string());
         }
         running.erase(it);
-        progress.update(double(finished), finishedWork / totalWork,
+        progress.update(double(finished), sweepFraction(shares),
                         fmt::format("{} running, {} failed", running.size(), failed), true);
     }
     progress.finish();

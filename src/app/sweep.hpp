@@ -5,6 +5,7 @@
 #include "app/study.hpp"
 
 #include <filesystem>
+#include <vector>
 
 namespace granula {
 
@@ -24,5 +25,14 @@ std::string slurmScript(const Study& study, const std::filesystem::path& dir,
                         const std::filesystem::path& granula);
 
 bool runFinished(const std::filesystem::path& runDir);
+
+// One run's share in a sweep's progress: its work (StudyRun::work), how far it had come when the
+// sweep started (a run resumed from its checkpoint; 0 for a fresh one) and how far it is now.
+struct SweepShare {
+    double work = 1, before = 0, now = 0;
+};
+// The fraction of the sweep's work done since it started: each run counts with its work times
+// what it did since then, over the work that was left. 0 when nothing was left.
+double sweepFraction(const std::vector<SweepShare>& shares);
 
 } // namespace granula
