@@ -153,4 +153,34 @@ BENCHMARK(DemStepWithCapillary)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
+// The drag's part of the coupling as a drying run with drag on evaluates it at every DEM
+// sub-step: every particle of the cluster samples a cell-centred fluid velocity with the
+// liquid-weighted transfer stencil (grid_transfer.hpp). range(0): 0 capillary force only
+// (the baseline), 1 with the drag.
+void DragCoupling(benchmark::State& state) {
+    const Scene& f = cluster();
+    Particles p = f.dem->particles();
+    std::vector<Vec3> u(f.grid.cells());
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> d(-0.01, 0.01);
+    for (auto& v : u) v = {d(rng), d(rng), d(rng)};
+    omp_set_num_threads(1);
+    CouplingParams c;
+    c.law = CapillaryLawParams::from(1e-9, std::numbers::pi / 3);
+    c.drag = state.range(0) == 1;
+    c.liquidViscosity = 1e-3, c.gasViscosity = 2.4e-5;
+    AlphaGradientSurface a;
+    a.update(f.grid, f.alpha);
+    ParticleSurfaceCoupling coupling(c, std::move(a));
+    coupling.setFluidVelocity(f.grid, u, &f.alpha);
+    DragSplit split;
+    for (auto _ : state) {
+        coupling.apply(p, &split);
+        benchmark::DoNotOptimize(split.fluidVelocity.data());
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));
+    state.SetLabel(c.drag ? "capillary and drag" : "capillary only");
+}
+BENCHMARK(DragCoupling)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 } // namespace

@@ -637,6 +637,47 @@ TEST(Coupling, SpreadDragIsMinusTheParticlesDragAtTheFluidVelocity) {
     }
 }
 
+TEST(Coupling, TransferInterpolatorIsTheStencilsInterpolationToTheBit) {
+    // The drag's fast read of the fluid velocity gives what transferStencil's weights give,
+    // bit for bit: inside, at and beyond every side (clamped), on grids with a one-cell or
+    // a two-cell axis, with the plain and the liquid weights, and where the eight cells hold
+    // no liquid (then the plain weights).
+    std::mt19937 rng(21);
+    struct Shape {
+        int nx, ny, nz;
+    };
+    for (const Shape sh : {Shape{7, 5, 6}, Shape{1, 4, 3}, Shape{2, 1, 5}, Shape{1, 1, 1}}) {
+        Grid g;
+        g.nx = sh.nx, g.ny = sh.ny, g.nz = sh.nz;
+        g.dx = 13e-6;
+        g.origin = {-2e-5, 1e-5, 3e-6};
+        std::uniform_real_distribution<double> any(-1, 1);
+        std::vector<Vec3> field(g.cells());
+        for (auto& v : field) v = {any(rng), any(rng), any(rng)};
+        std::vector<double> alpha(g.cells());
+        for (std::size_t c = 0; c < g.cells(); ++c)
+            alpha[c] = c % 4 == 0 ? 0.0 : std::abs(any(rng)); // a few cells without liquid
+        const std::vector<double> dry(g.cells(), 0.0);
+        const std::vector<double>* none = nullptr;
+        for (const std::vector<double>* liquid :
+             {none, (const std::vector<double>*)&alpha, (const std::vector<double>*)&dry}) {
+            const TransferInterpolator read(g, field, liquid);
+            const Vec3 lo = g.origin - 2.0 * g.dx * Vec3(1, 1, 1),
+                       span = g.extent() + 4.0 * g.dx * Vec3(1, 1, 1);
+            std::uniform_real_distribution<double> t(0, 1);
+            for (int k = 0; k < 2000; ++k) {
+                Vec3 x(lo.x + t(rng) * span.x, lo.y + t(rng) * span.y, lo.z + t(rng) * span.z);
+                if (k % 10 == 0) x.y = g.origin.y + (k % 7) * 0.5 * g.dx; // on centres and faces
+                const Vec3 want = interpolateVector(field, transferStencil(g, x, liquid));
+                const Vec3 got = read(x);
+                ASSERT_EQ(got.x, want.x) << sh.nx << sh.ny << sh.nz << " at " << k;
+                ASSERT_EQ(got.y, want.y);
+                ASSERT_EQ(got.z, want.z);
+            }
+        }
+    }
+}
+
 TEST(CapillaryCase, ModeByNameAndCrossKeyChecks) {
     Schema s;
     declareCapillaryKeys(s);

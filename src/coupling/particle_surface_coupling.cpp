@@ -5,6 +5,7 @@
 #include "coupling/pressure_force.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 namespace granula {
@@ -66,6 +67,9 @@ void ParticleSurfaceCoupling::applyWith(const S& surface, Particles& p, DragSpli
     Vec3* f = p.external.data();
     const CouplingParams c = params_;
     const std::vector<Vec3>* u = velocity_;
+    const std::optional<TransferInterpolator> fluidVelocityAt =
+        u && c.drag ? std::optional<TransferInterpolator>(std::in_place, velocityGrid_, *u, weights)
+                    : std::nullopt;
     constexpr std::size_t block = SampleBlock::capacity;
     const std::size_t blocks = (n + block - 1) / block;
     // A parallel region costs microseconds: not worth it for a handful of particles.
@@ -102,9 +106,7 @@ void ParticleSurfaceCoupling::applyWith(const S& surface, Particles& p, DragSpli
                 const std::size_t k = first + i;
                 const double eta =
                     blendedViscosity(c.liquidViscosity, c.gasViscosity, s.liquidFraction[i]);
-                const Vec3 uf =
-                    u ? interpolateVector(*u, transferStencil(velocityGrid_, x[k], weights))
-                      : c.fluidVelocity;
+                const Vec3 uf = fluidVelocityAt ? (*fluidVelocityAt)(x[k]) : c.fluidVelocity;
                 fi += stokesDrag(eta, r[i], uf, v[k]);
                 if (gamma) gamma[k] = stokesDragCoefficient(eta, r[i]), seen[k] = uf;
             }
