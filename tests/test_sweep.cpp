@@ -1,5 +1,6 @@
 // The sweep's progress reads how far each run in flight has come from the run's own log,
 // with the parser that lives beside the line's writer (io/progress).
+#include "app/analyze.hpp"
 #include "app/study.hpp"
 #include "app/sweep.hpp"
 #include "io/progress.hpp"
@@ -102,4 +103,23 @@ TEST(SweepProgress, ResumedRunsCountWhatWasLeftOfThem) {
     EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 0}}), 0.4 / 1.4);
     EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 1}}), 1.0);
     EXPECT_DOUBLE_EQ(sweepFraction({}), 0.0);
+}
+
+TEST(Analyze, ReadsTheSnapshotsTimeAndTheNearestHistoryRow) {
+    const auto pvd =
+        writeLog("analyze_test.pvd",
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\">\n<Collection>\n"
+                 "<DataSet timestep=\"0\" part=\"0\" file=\"vtk/particles_00000.vtu\"/>\n"
+                 "<DataSet timestep=\"0.02\" part=\"0\" file=\"vtk/particles_00001.vtu\"/>\n"
+                 "</Collection>\n</VTKFile>\n");
+    EXPECT_EQ(snapshotTime(pvd, "/elsewhere/vtk/particles_00001.vtu"), 0.02);
+    EXPECT_EQ(snapshotTime(pvd, "particles_00000.vtu"), 0.0);
+    EXPECT_FALSE(snapshotTime(pvd, "particles_00002.vtu"));
+    const auto csv = writeLog("analyze_test.csv", "time,liquid_left,x\n0,1,5\n0.0100004,0.8,6\n"
+                                                  "0.0199998,0.61,7\n0.03,0.4,8\n");
+    EXPECT_EQ(historyValueAt(csv, "liquid_left", 0.02), 0.61); // the nearest row, not the last
+    EXPECT_EQ(historyValueAt(csv, "x", 0.0), 5.0);
+    EXPECT_EQ(historyValueAt(csv, "liquid_left", 1.0), 0.4);
+    EXPECT_FALSE(historyValueAt(csv, "missing", 0.02));
+    EXPECT_FALSE(historyValueAt("no_such_file.csv", "liquid_left", 0.02));
 }

@@ -1,9 +1,8 @@
 // granula: the command line. Each subcommand is a thin layer over the library.
-#include "analysis/granule_report.hpp"
+#include "app/analyze.hpp"
 #include "app/case_types.hpp"
 #include "app/sweep.hpp"
 #include "core/error.hpp"
-#include "io/vtu_reader.hpp"
 #include "validation/validation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -12,40 +11,40 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using namespace granula;
 
-// Measures the granule of a snapshot (the run's last one by default) into the run directory.
-static int analyzeRun(const std::filesystem::path& dir, std::filesystem::path snapshot) {
-    if (snapshot.empty()) {
-        for (const auto& e : std::filesystem::directory_iterator(dir / "vtk"))
-            if (e.path().extension() == ".vtu" &&
-                e.path().filename().string().rfind("particles_", 0) == 0 &&
-                (snapshot.empty() || e.path().filename() > snapshot.filename()))
-                snapshot = e.path();
-        if (snapshot.empty())
-            throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
-    }
-    const auto s = readParticlesVtu(snapshot);
-    RunFacts facts;
-    if (std::filesystem::exists(dir / "case.toml")) { // the run's resolved case: its box
-        try {
-            Schema schema;
-            facts.box = boxOf(readCaseFile(dir / "case.toml", {}, schema).second);
-        } catch (const std::exception& e) { // the box is optional: measure without it
-            fmt::print(stderr, "note: {}: {}; the granule's distance to the box is not measured\n",
-                       (dir / "case.toml").string(), e.what());
+// The keys whose values differ between two resolved cases of one type, as "key: old -> new"
+// (a restart keeps the case it started with; what --set changes is printed).
+static std::vector<std::string> changedKeys(const Case& was, const Case& now) {
+    auto values = [](const Case& c) {
+        std::map<std::string, std::string> m;
+        std::istringstream in(c.toToml());
+        std::string section, line;
+        while (std::getline(in, line)) {
+            if (line.size() > 1 && line.front() == '[') {
+                section = line.substr(1, line.find(']') - 1);
+                continue;
+            }
+            const auto eq = line.find(" = ");
+            if (line.empty() || line.front() == '#' || eq == std::string::npos) continue;
+            std::string v = line.substr(eq + 3);
+            if (const auto hash = v.find(" #"); hash != std::string::npos) v.erase(hash);
+            while (!v.empty() && v.back() == ' ') v.pop_back();
+            m[(section.empty() ? "" : section + ".") + line.substr(0, eq)] = v;
         }
-    }
-    const auto m = writeGranuleReport(dir, s.position, s.radius, facts);
-    fmt::print("{}: {} particles, granule of {} ({} strays)\n", snapshot.string(), m.particles,
-               m.granule, m.strays);
-    fmt::print("packing density {:.4f} in the hull, {:.4f} in the sphere of the hull's volume; "
-               "outer radius {:.4g} m, radius of gyration {:.4g} m, mean coordination {:.3f}\n",
-               m.packingDensityHull, m.packingDensityEquivalentSphere, m.outerRadius,
-               m.radiusOfGyration, m.meanCoordination);
-    fmt::print("wrote granule.json, radial_profile.csv, cross_section.png in {}\n", dir.string());
-    return 0;
+        return m;
+    };
+    const auto a = values(was), b = values(now);
+    std::vector<std::string> changed;
+    for (const auto& [key, v] : b)
+        if (const auto w = a.find(key); w == a.end() || w->second != v)
+            changed.push_back(key + ": " + (w == a.end() ? "(none)" : w->second) + " -> " + v);
+    return changed;
 }
 
 static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
@@ -86,13 +85,16 @@ int main(int argc, char** argv) {
     validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
 
     auto* analyze = app.add_subcommand("analyze", "measure the granule of a run's snapshot");
-    std::string runDir, snapshot;
+    std::string runDir, snapshot, analyzeOut;
     analyze->add_option("RUN_DIR", runDir, "a run's output directory")
         ->required()
         ->check(CLI::ExistingDirectory);
     analyze
         ->add_option("--snapshot", snapshot, "a particle .vtu (default: the run's last snapshot)")
         ->check(CLI::ExistingFile);
+    analyze->add_option("-o,--output", analyzeOut,
+                        "where the files go (default: RUN_DIR for its last snapshot, "
+                        "RUN_DIR/analysis/SNAPSHOT for an earlier one)");
 
     auto* sweep = app.add_subcommand("sweep", "run a parameter study");
     std::string studyFile;
@@ -147,16 +149,19 @@ int main(int argc, char** argv) {
             if (!restart) {
                 std::ofstream resolved(o.outputDir / "case.toml");
                 resolved << "# resolved from " << caseFile << "\n" << c.toToml();
-            } else if (!overrides.empty()) {
-                std::string list;
-                for (const auto& v : overrides) list += " " + v;
-                fmt::print("restart with changed keys:{}\n", list);
+            } else {
+                Schema stored;
+                const auto was = readCaseFile(o.outputDir / "case.toml", {}, stored).second;
+                for (const auto& k : changedKeys(was, c)) fmt::print("restart changes {}\n", k);
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
             return type->run(c, o);
         }
-        if (*analyze) return analyzeRun(runDir, snapshot);
+        if (*analyze) {
+            analyzeRun({runDir, snapshot, analyzeOut});
+            return 0;
+        }
         if (*sweep) {
             const Study st = readStudy(studyFile, sweepSet);
             SweepOptions so;

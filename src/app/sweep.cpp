@@ -64,7 +64,9 @@ pid_t spawn(const std::filesystem::path& exe, const std::vector<std::string>& ar
     return pid;
 }
 
-// granule.json is flat: "key": number lines.
+} // namespace
+
+// granule.json is flat (sweep.hpp): "key": number lines.
 std::map<std::string, std::string> readFlatJson(const std::filesystem::path& file) {
     std::map<std::string, std::string> m;
     std::ifstream in(file);
@@ -81,8 +83,6 @@ std::map<std::string, std::string> readFlatJson(const std::filesystem::path& fil
     }
     return m;
 }
-
-} // namespace
 
 double sweepFraction(const std::vector<SweepShare>& shares) {
     double left = 0, done = 0;

@@ -5,6 +5,8 @@
 #include "app/study.hpp"
 
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 namespace granula {
@@ -25,6 +27,9 @@ std::string slurmScript(const Study& study, const std::filesystem::path& dir,
                         const std::filesystem::path& granula);
 
 bool runFinished(const std::filesystem::path& runDir);
+// A flat JSON file's scalar values as written ("key": value lines; vectors left out), e.g.
+// granule.json.
+std::map<std::string, std::string> readFlatJson(const std::filesystem::path& file);
 
 // One run's share in a sweep's progress: its work (StudyRun::work), how far it had come when the
 // sweep started (a run resumed from its checkpoint; 0 for a fresh one) and how far it is now.

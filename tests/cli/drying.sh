@@ -16,6 +16,21 @@ grep -q '"box_gap_side": "[xyz][-+]"' "$out/dry/granule.json"
 # analyze measures the last snapshot again, with the run's box (case.toml).
 "$granula" analyze "$out/dry" > /dev/null
 grep -q '"touches_box": [01]' "$out/dry/granule.json"
+# ... and keeps what the run knew at that snapshot: dry, the liquid left, the times.
+grep -q '"liquid_left": 0.000' "$out/dry/granule.json"
+grep -q '"dry": 1' "$out/dry/granule.json"
+grep -q '"wall_time": [1-9]' "$out/dry/granule.json"
+# An earlier snapshot is measured beside the run's granule, not over it, with its own time
+# and the liquid left then (from particles.pvd and history.csv).
+cp "$out/dry/granule.json" "$out/granule_before.json"
+"$granula" analyze "$out/dry" --snapshot "$out/dry/vtk/particles_00001.vtu" > "$out/early.txt"
+cmp "$out/dry/granule.json" "$out/granule_before.json"
+early="$out/dry/analysis/particles_00001/granule.json"
+grep -q '"simulated_time": 0.001,' "$early"
+grep -q '"dry": 0' "$early"
+left=$(grep -o '"liquid_left": [0-9.e+-]*' "$early" | cut -d' ' -f2)
+awk -v l="$left" 'BEGIN { exit !(l > 0.01 && l < 1) }'
+grep -q "in $out/dry/analysis/particles_00001" "$out/early.txt"
 # A case.toml it cannot read (here an unknown key) only costs the box: analyze still measures.
 echo 'not_a_key = 1' >> "$out/dry/case.toml"
 "$granula" analyze "$out/dry" 2>&1 >/dev/null | grep -q "distance to the box is not measured"
@@ -38,6 +53,9 @@ first=$(wall "$out/b")
 "$granula" run "$out/b/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > "$out/rlog.txt"
 grep -q "restarted from" "$out/rlog.txt"
 grep -q "since the restart" "$out/rlog.txt"
+# It names what the restart changed, and only that.
+grep -q "^restart changes simulation.end_time: 0.0005 -> 0.001$" "$out/rlog.txt"
+test "$(grep -c "^restart changes" "$out/rlog.txt")" -eq 1
 # The granule's wall time is the whole run's: the restart adds to the first part's.
 awk -v a="$first" -v b="$(wall "$out/b")" 'BEGIN { exit !(b > a) }'
 diff <(tail -1 "$out/a/history.csv") <(tail -1 "$out/b/history.csv")

@@ -26,7 +26,10 @@ PY
 # Every run measures its granule; analyze does it again on any snapshot.
 for f in granule.json radial_profile.csv cross_section.csv; do test -s "$out/run/$f"; done
 grep -q '"packing_density_hull"' "$out/run/granule.json"
+cp "$out/run/granule.json" "$out/granule_before.json"
 "$granula" analyze "$out/run" --snapshot "$out/run/vtk/particles_00001.vtu" | grep -q "packing density"
+test -s "$out/run/analysis/particles_00001/granule.json"
+cmp "$out/run/granule.json" "$out/granule_before.json" # the run's own granule stays
 # The resolved case runs again as given.
 "$granula" info "$out/run/case.toml" > /dev/null
 echo "run_dem_case ok"

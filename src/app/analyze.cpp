@@ -1,0 +1,140 @@
+#include "app/analyze.hpp"
+
+#include "analysis/granule_report.hpp"
+#include "app/case_types.hpp"
+#include "app/sweep.hpp"
+#include "io/vtu_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace granula {
+
+namespace {
+
+std::string attribute(const std::string& line, const std::string& name) {
+    const std::string key = name + "=\"";
+    const auto at = line.find(key);
+    if (at == std::string::npos) return {};
+    const auto end = line.find('"', at + key.size());
+    return end == std::string::npos ? std::string()
+                                    : line.substr(at + key.size(), end - at - key.size());
+}
+
+std::filesystem::path lastSnapshot(const std::filesystem::path& dir) {
+    std::filesystem::path last;
+    if (std::filesystem::is_directory(dir / "vtk"))
+        for (const auto& e : std::filesystem::directory_iterator(dir / "vtk"))
+            if (e.path().extension() == ".vtu" &&
+                e.path().filename().string().rfind("particles_", 0) == 0 &&
+                (last.empty() || e.path().filename() > last.filename()))
+                last = e.path();
+    if (last.empty()) throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
+    return last;
+}
+
+} // namespace
+
+std::optional<double> snapshotTime(const std::filesystem::path& pvd,
+                                   const std::filesystem::path& snapshot) {
+    std::ifstream in(pvd);
+    std::string line;
+    while (std::getline(in, line)) {
+        const std::string file = attribute(line, "file");
+        if (file.empty() || std::filesystem::path(file).filename() != snapshot.filename()) continue;
+        try {
+            return std::stod(attribute(line, "timestep"));
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
+                                     double t) {
+    std::ifstream in(csv);
+    std::string line;
+    if (!std::getline(in, line)) return std::nullopt;
+    std::vector<std::string> names;
+    {
+        std::stringstream s(line);
+        for (std::string n; std::getline(s, n, ',');) names.push_back(n);
+    }
+    std::size_t want = names.size();
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == column) want = i;
+    if (want == names.size() || names.empty() || names[0] != "time") return std::nullopt;
+    std::optional<double> best;
+    double bestGap = std::numeric_limits<double>::infinity();
+    while (std::getline(in, line)) {
+        std::stringstream s(line);
+        std::vector<std::string> v;
+        for (std::string x; std::getline(s, x, ',');) v.push_back(x);
+        if (v.size() != names.size()) continue;
+        try {
+            const double gap = std::abs(std::stod(v[0]) - t);
+            if (gap < bestGap) bestGap = gap, best = std::stod(v[want]);
+        } catch (const std::exception&) {
+        }
+    }
+    return best;
+}
+
+std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
+    const std::filesystem::path& dir = o.runDir;
+    const std::filesystem::path last = lastSnapshot(dir);
+    const std::filesystem::path snapshot = o.snapshot.empty() ? last : o.snapshot;
+    const bool isLast =
+        std::filesystem::exists(snapshot) && std::filesystem::equivalent(snapshot, last);
+    // An earlier snapshot's granule goes beside the run's, not over it.
+    const std::filesystem::path out = !o.outputDir.empty() ? o.outputDir
+                                      : isLast             ? dir
+                                                           : dir / "analysis" / snapshot.stem();
+    std::filesystem::create_directories(out);
+    const auto s = readParticlesVtu(snapshot);
+    RunFacts facts;
+    std::optional<double> endLiquid;
+    if (std::filesystem::exists(dir / "case.toml")) { // the run's resolved case: its box
+        try {
+            Schema schema;
+            const auto [type, c] = readCaseFile(dir / "case.toml", {}, schema);
+            facts.box = boxOf(c);
+            if (schema.find("drying.end_liquid_fraction"))
+                endLiquid = c.real("drying.end_liquid_fraction");
+        } catch (const std::exception& e) { // the box is optional: measure without it
+            fmt::print(stderr, "note: {}: {}; the granule's distance to the box is not measured\n",
+                       (dir / "case.toml").string(), e.what());
+        }
+    }
+    if (const auto t = snapshotTime(dir / "particles.pvd", snapshot)) {
+        facts.simulatedTime = *t;
+        facts.liquidLeft = historyValueAt(dir / "history.csv", "liquid_left", *t);
+        if (facts.liquidLeft && endLiquid) facts.dry = *facts.liquidLeft < *endLiquid;
+    }
+    // The run's wall time is the run's: kept from its own granule.json for its last snapshot.
+    if (isLast && std::filesystem::exists(dir / "granule.json")) {
+        const auto was = readFlatJson(dir / "granule.json");
+        if (const auto w = was.find("wall_time"); w != was.end())
+            facts.wallTime = std::stod(w->second);
+    }
+    const auto m = writeGranuleReport(out, s.position, s.radius, facts);
+    fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),
+               m.particles, m.granule, m.strays, facts.simulatedTime);
+    fmt::print("packing density {:.4f} in the hull, {:.4f} in the sphere of the hull's volume; "
+               "outer radius {:.4g} m, radius of gyration {:.4g} m, mean coordination {:.3f}\n",
+               m.packingDensityHull, m.packingDensityEquivalentSphere, m.outerRadius,
+               m.radiusOfGyration, m.meanCoordination);
+    fmt::print("wrote granule.json, radial_profile.csv, cross_section.csv and cross_section.png "
+               "in {}\n",
+               out.string());
+    return out;
+}
+
+} // namespace granula

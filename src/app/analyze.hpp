@@ -1,0 +1,29 @@
+#pragma once
+// `granula analyze RUN_DIR [--snapshot FILE] [-o DIR]`: measures the granule of one particle
+// snapshot of a run, with the run's facts at that snapshot (its time from particles.pvd, the
+// liquid left from history.csv, the box from case.toml).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace granula {
+
+// The simulated time particles.pvd gives the snapshot (matched by file name); none if absent.
+std::optional<double> snapshotTime(const std::filesystem::path& pvd,
+                                   const std::filesystem::path& snapshot);
+// The value of `column` on the row of history.csv whose time is closest to t; none if the
+// file or the column is absent.
+std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
+                                     double t);
+
+struct AnalyzeOptions {
+    std::filesystem::path runDir;
+    std::filesystem::path snapshot;  // empty: the run's last one
+    std::filesystem::path outputDir; // empty: the run's directory for its last snapshot,
+                                     // RUN_DIR/analysis/STEM for an earlier one
+};
+
+// Returns the directory the files went to.
+std::filesystem::path analyzeRun(const AnalyzeOptions& o);
+
+} // namespace granula
