@@ -177,10 +177,31 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
                      p.lines, fmt::format("{:.10g}", p.linesReference),
                      p.linesLabel.empty() ? p.lines : p.linesLabel, p.y});
     }
+    // What a reader of the table must know before trusting a row's figures.
+    std::size_t notDry = 0;
+    auto status = [&](std::size_t i) -> std::string {
+        const auto& r = results[i];
+        if (r.empty()) {
+            const auto log = dir / st.runs[i].name / "log.txt";
+            if (!std::filesystem::exists(log)) return "not started";
+            const double f = lastProgressFraction(log);
+            return f > 0 ? fmt::format("unfinished ({:.0f} %)", 100 * f) : "unfinished";
+        }
+        const auto dryIt = r.find("dry"), touch = r.find("touches_box");
+        std::string s = dryIt != r.end() && dryIt->second == "0" ? "not dry" : "done";
+        if (touch != r.end() && touch->second == "1") s += ", touches the box";
+        return s;
+    };
+    for (const auto& r : results)
+        if (const auto d = r.find("dry"); d != r.end() && d->second == "0") ++notDry;
     std::ofstream md(dir / "REPORT.md");
     md << "# " << st.title << "\n\n"
-       << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished.\n\n", st.file.string(),
-                      st.baseCase.string(), st.runs.size(), done);
+       << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}.\n\n", st.file.string(),
+                      st.baseCase.string(), st.runs.size(), done,
+                      notDry ? fmt::format(" ({} of them not dry: they reached their end time "
+                                           "first, and their figures are not a granule's)",
+                                           notDry)
+                             : std::string());
     if (!st.runs.empty() && !st.fixed.empty()) {
         md << "Set in every run:";
         for (const auto& [k, v] : st.runs[0].values)
@@ -194,8 +215,9 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     }
     md << "| run |";
     for (const auto& k : st.keys) md << " " << k << " |";
-    md << " packing density (hull) | packing density (sphere) | coordination | strays |\n|---|";
-    for (std::size_t k = 0; k < st.keys.size() + 4; ++k) md << "---|";
+    md << " status | packing density (hull) | packing density (sphere) | coordination | strays "
+          "|\n|---|";
+    for (std::size_t k = 0; k < st.keys.size() + 5; ++k) md << "---|";
     md << "\n";
     for (std::size_t i = 0; i < st.runs.size(); ++i) {
         md << "| [" << st.runs[i].name << "](" << st.runs[i].name << "/) |";
@@ -209,7 +231,7 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
             auto it = results[i].find(f);
             return it == results[i].end() ? std::string("—") : it->second;
         };
-        md << " " << get("packing_density_hull") << " | "
+        md << " " << status(i) << " | " << get("packing_density_hull") << " | "
            << get("packing_density_equivalent_sphere") << " | " << get("mean_coordination") << " | "
            << get("strays") << " |\n";
     }

@@ -58,7 +58,8 @@ grep -q -- "--set 'insertion.region=centres'" "$out/rows/sweep.slurm"
 SLURM_ARRAY_TASK_ID=1 SLURM_CPUS_PER_TASK=1 GRANULA="$granula" bash "$out/rows/sweep.slurm" > /dev/null
 test -f "$out/rows/region-centres/granule.json"
 "$granula" sweep "$out/rows.toml" -o "$out/rows" --collect > /dev/null || true
-grep -q "| \[region-centres\](region-centres/) | (base case) | centres |" "$out/rows/REPORT.md"
+grep -q "| \[region-centres\](region-centres/) | (base case) | centres | done |" "$out/rows/REPORT.md"
+grep -q "| \[cohesion_dry-75000.0\](cohesion_dry-75000.0/) | 75000.0 | (base case) | not started |" "$out/rows/REPORT.md"
 # Bad studies are refused before any run, naming the key.
 bad() { # pattern, then the [axes] body
   printf '[study]\nbase = "base.toml"\n[axes]\n%s\n' "$2" > "$out/bad.toml"
