@@ -1,4 +1,5 @@
 // A DEM run stopped, checkpointed and restored into a fresh engine continues bit for bit.
+#include "io/history.hpp"
 #include "particles/dem_checkpoint.hpp"
 #include "particles/insertion.hpp"
 #include "validation/dem_scenarios.hpp"
@@ -6,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 using namespace granula;
 
@@ -61,5 +64,28 @@ TEST(Checkpoint, RefusesAnotherCase) {
     }
     auto dem = makeDem();
     EXPECT_THROW(restoreDem(CheckpointReader(file), *dem), std::runtime_error);
+    std::filesystem::remove(file);
+}
+
+TEST(HistoryCsv, ResumeKeepsTheRowsUpToTheCheckpointAndRefusesOtherColumns) {
+    const auto file = std::filesystem::temp_directory_path() / "granula_history_resume.csv";
+    {
+        HistoryCsv h(file, {"time", "a"});
+        for (double t : {0.0, 0.1, 0.2, 0.3}) h.row({t, 10 * t});
+    }
+    {
+        HistoryCsv h = HistoryCsv::resume(file, {"time", "a"}, 0.2); // rows after 0.2 dropped
+        h.row({0.25, 7});
+    }
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(text, "time,a\n0,0\n0.1,1\n0.2,2\n0.25,7\n");
+    // A run started by a version with other columns cannot go on with this one's rows.
+    try {
+        HistoryCsv::resume(file, {"time", "a", "b"}, 0.2);
+        FAIL() << "resumed a history of other columns";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("other columns"), std::string::npos) << e.what();
+    }
     std::filesystem::remove(file);
 }

@@ -123,7 +123,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "particle_centre_z",
                                               "momentum_x",
                                               "momentum_y",
-                                              "momentum_z"};
+                                              "momentum_z",
+                                              "fluid_steps",
+                                              "dem_steps",
+                                              "fluid_dt_stable"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     // Wall time of the whole run: a restart adds its own to what the checkpoint recorded.
@@ -243,7 +246,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      pc.z,
                      m.x,
                      m.y,
-                     m.z});
+                     m.z,
+                     double(fluid.steps()),
+                     double(dem.steps()),
+                     fluid.stableTimeStep()});
         if (budget) {
             const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();

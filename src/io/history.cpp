@@ -27,6 +27,17 @@ HistoryCsv HistoryCsv::resume(const std::filesystem::path& file,
     std::string line, kept;
     bool header = true;
     while (std::getline(in, line)) {
+        if (header) {
+            // Rows of another width would follow rows of this one under the old header.
+            std::string want;
+            for (std::size_t i = 0; i < columns.size(); ++i) want += (i ? "," : "") + columns[i];
+            if (line != want)
+                throw std::runtime_error(
+                    file.string() +
+                    " has other columns than this version of granula writes (the run was "
+                    "started by another version): continue it with that version, or start it "
+                    "again");
+        }
         if (header ||
             std::stod(line.substr(0, line.find(','))) <= time * (1 + 1e-9)) // written to 10 digits
             kept += line + "\n";
