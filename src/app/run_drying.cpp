@@ -268,7 +268,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
     };
     // The last state that passed the checks, written if the run blows up.
-    std::vector<Vec3> goodX = dem.particles().position;
+    std::vector<Vec3> goodX = dem.particles().position, goodV = dem.particles().velocity;
     std::vector<double> goodAlpha = fluid.alpha();
     double goodTime = fluid.time();
     std::function<void(const std::string&)> blowUp;
@@ -288,19 +288,29 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         if (what.empty() && !std::isfinite(fluid.liquidVolume()))
             what = "liquid volume is not finite: alpha " + describeNonFiniteAlpha(fluid);
         if (what.empty()) {
-            goodX = p.position, goodAlpha = fluid.alpha(), goodTime = fluid.time();
+            goodX = p.position, goodV = p.velocity, goodAlpha = fluid.alpha();
+            goodTime = fluid.time();
             return;
         }
         blowUp(what);
     };
     blowUp = [&](const std::string& what) {
-        dem.particles().position = goodX;
+        // The failed step as it is, every field of it, then the last state that passed the
+        // checks: the particles' positions and velocities, α and the curvature of that α (the
+        // fluid's velocity and pressure are not kept from step to step, so not written).
+        snaps.writeFile(o.outputDir / "blow_up.vtu", dem, dem.diagnostics());
+        writeFluid(o.outputDir / "blow_up.vti");
+        dem.particles().position = goodX, dem.particles().velocity = goodV;
         fluid.alphaMutable() = goodAlpha;
+        fluid.interfaceChanged();
         snaps.writeFile(o.outputDir / "last_good.vtu", dem, ContactDiagnostics{});
-        writeFluid(o.outputDir / "last_good.vti");
+        CellData good;
+        good.scalars = {{"alpha", &fluid.alpha()}, {"kappa", &fluid.curvature()}};
+        writeGridVti(o.outputDir / "last_good.vti", g, good);
         throw SimulationError(fmt::format(
             "blow-up at fluid step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) in "
-            "{}/last_good.vtu and .vti; try a smaller solver.capillary_factor or dem.time_step",
+            "{}/last_good.vtu and .vti, the failed step in blow_up.vtu and .vti; try a smaller "
+            "solver.capillary_factor or dem.time_step",
             fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string()));
     };
 

@@ -45,6 +45,13 @@ test "$rc" -eq 3 || { echo "blow-up rc $rc"; cat "$out/boom.err"; exit 1; }
 grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face .*cells* (.*) at (.*) m, alpha = " "$out/boom.err" ||
   { echo "blow-up message lacks the place:"; cat "$out/boom.err"; exit 1; }
 test -s "$out/boom/last_good.vtu" && test -s "$out/boom/last_good.vti"
+test -s "$out/boom/blow_up.vtu" && test -s "$out/boom/blow_up.vti"
+# The last good state is one state: its fluid file holds alpha and its curvature only (the
+# velocity and pressure of the failed step are in blow_up.vti).
+grep -q 'Name="kappa"' "$out/boom/last_good.vti"
+if grep -q 'Name="u"' "$out/boom/last_good.vti"; then echo "last_good.vti holds u"; exit 1; fi
+grep -q 'Name="u"' "$out/boom/blow_up.vti"
+grep -q "the failed step in blow_up.vtu and .vti" "$out/boom.err"
 # Restart: half-way, then on to the same end, gives the same last state.
 "$granula" run "$c" -o "$out/a" --threads 2 --set simulation.end_time=1e-3 > /dev/null
 "$granula" run "$c" -o "$out/b" --threads 2 --set simulation.end_time=5e-4 > /dev/null
