@@ -97,7 +97,6 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const double histEvery = c.real("output.history_interval");
     const bool vtk = c.boolean("output.vtk");
 
-    std::filesystem::create_directories(o.outputDir / "vtk");
     ParticleSnapshots snaps(o.outputDir);
     PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
     int fluidSnapshots = 0;
@@ -262,6 +261,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
         if (snapshot && vtk) {
             snaps.write(dem, d);
+            std::filesystem::create_directories(o.outputDir / "vtk"); // made by the particles' too
             const std::string name = fmt::format("vtk/fluid_{:05d}.vti", fluidSnapshots++);
             writeFluid(o.outputDir / name);
             fluidSeries.add(fluid.time(), name);

@@ -81,7 +81,9 @@ int runFluidCase(const Case& c, const RunOptions& o) {
     };
     auto snap = [&]() {
         if (!vtk) return;
-        const std::string name = fmt::format("fluid_{:05d}.vti", snapshot++);
+        // In vtk/ beside the run's other files, as the drying run keeps its snapshots.
+        std::filesystem::create_directories(o.outputDir / "vtk");
+        const std::string name = fmt::format("vtk/fluid_{:05d}.vti", snapshot++);
         writeFields(o.outputDir / name);
         pvd.add(s.time(), name);
     };

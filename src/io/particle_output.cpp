@@ -5,9 +5,7 @@
 namespace granula {
 
 ParticleSnapshots::ParticleSnapshots(const std::filesystem::path& dir)
-    : dir_(dir), series_(dir / "particles.pvd") {
-    std::filesystem::create_directories(dir / "vtk");
-}
+    : dir_(dir), series_(dir / "particles.pvd") {}
 
 void ParticleSnapshots::writeFile(const std::filesystem::path& file, const Dem& dem,
                                   const ContactDiagnostics& d) const {
@@ -26,6 +24,8 @@ void ParticleSnapshots::writeFile(const std::filesystem::path& file, const Dem& 
 }
 
 void ParticleSnapshots::write(const Dem& dem, const ContactDiagnostics& d) {
+    // Made with a snapshot: a run without snapshots leaves no empty folder.
+    std::filesystem::create_directories(dir_ / "vtk");
     const std::string name = fmt::format("vtk/particles_{:05d}.vtu", count_++);
     writeFile(dir_ / name, dem, d);
     series_.add(dem.time(), name);

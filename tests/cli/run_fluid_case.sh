@@ -9,9 +9,10 @@ c="$src/cases/static_drop.toml"
 export OMP_NUM_THREADS=1
 "$granula" run "$c" -o "$out/run" --set simulation.end_time=1e-4 --set output.interval=5e-5 \
     > "$out/log" 2>&1 || { echo "FAILED: run -> $(tail -5 "$out/log")"; fail=1; }
-for f in history.csv fluid.pvd fluid_00000.vti fluid_00002.vti; do
+for f in history.csv fluid.pvd vtk/fluid_00000.vti vtk/fluid_00002.vti; do
   test -s "$out/run/$f" || { echo "FAILED: missing $f"; fail=1; }
 done
+grep -q 'file="vtk/fluid_00002.vti"' "$out/run/fluid.pvd" || { echo "FAILED: pvd entry"; fail=1; }
 head -1 "$out/run/history.csv" | grep -q "time,liquid_volume,kinetic_energy,max_speed,interface_area" ||
   { echo "FAILED: history columns"; fail=1; }
 grep -q "capillary" "$out/log" || { echo "FAILED: progress line does not name the step limit"; fail=1; }
