@@ -14,6 +14,8 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -73,11 +75,13 @@ int runDemCase(const Case& c, const RunOptions& o) {
         "contacts", "mean_coordination", "max_overlap_over_r"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
+    double wallBefore = 0; // a restart adds its own wall time to what the checkpoint recorded
     if (o.restart) {
         const CheckpointReader r(checkpointFile);
         restoreDem(r, dem);
         nextOut = r.value<double>("run.next_output");
         nextHist = r.value<double>("run.next_history");
+        if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
         snaps.resume(dem.time());
         fmt::print("restarted from {} at t = {:.6e} s, step {}\n", checkpointFile.string(),
                    dem.time(), dem.steps());
@@ -85,11 +89,18 @@ int runDemCase(const Case& c, const RunOptions& o) {
     HistoryCsv history = o.restart
                              ? HistoryCsv::resume(o.outputDir / "history.csv", columns, dem.time())
                              : HistoryCsv(o.outputDir / "history.csv", columns);
+    const long stepsBefore = dem.steps();
+    const auto sessionStart = std::chrono::steady_clock::now();
+    auto sessionWall = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - sessionStart)
+            .count();
+    };
     auto checkpoint = [&] {
         CheckpointWriter w(checkpointFile);
         saveDem(w, dem);
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
+        w.value("run.wall_seconds", wallBefore + sessionWall());
         w.commit();
     };
 
@@ -184,10 +195,15 @@ int runDemCase(const Case& c, const RunOptions& o) {
     checkpoint();
     const double wall = progress.elapsed();
     const auto& d = dem.diagnostics();
-    fmt::print("done: {} steps of {} particles in {} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",
-               dem.steps(), n, formatDuration(wall), dem.steps() / wall,
-               dem.steps() * double(n) / wall);
-    if (pullSteps > 0 && dem.steps() > pullSteps && wall > pullWall)
+    // Rates over this session's steps; the granule's wall time is the whole run's.
+    const double sessionSteps = double(dem.steps() - stepsBefore);
+    fmt::print("done: {} steps of {} particles in {}{} ({:.3g} steps/s, {:.3g} particle-steps/s)\n",
+               dem.steps(), n, formatDuration(wallBefore + wall),
+               o.restart ? fmt::format(", {} steps in {} since the restart", sessionSteps,
+                                       formatDuration(wall))
+                         : std::string(),
+               sessionSteps / wall, sessionSteps * double(n) / wall);
+    if (!o.restart && pullSteps > 0 && dem.steps() > pullSteps && wall > pullWall)
         fmt::print("phases: pull {} steps {:.4g} particle-steps/s; after the pull {} steps in "
                    "{:.3f} s, {:.4g} particle-steps/s\n",
                    pullSteps, pullSteps * double(n) / pullWall, dem.steps() - pullSteps,
@@ -196,9 +212,9 @@ int runDemCase(const Case& c, const RunOptions& o) {
                "kinetic energy {:.3e} J, {} neighbour-list builds\n",
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
                dem.neighbors().builds());
-    const auto g =
-        writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                           RunFacts{dem.time(), wall, std::nullopt, std::nullopt, boxOf(c)});
+    const auto g = writeGranuleReport(
+        o.outputDir, dem.particles().position, dem.particles().radius,
+        RunFacts{dem.time(), wallBefore + wall, std::nullopt, std::nullopt, boxOf(c)});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
                "{:.4g} m\n",
                g.granule, g.strays, g.packingDensityHull, g.outerRadius);

@@ -10,8 +10,17 @@ sed -e 's/^diameter = .*/diameter = 200e-6/' "$src/cases/cluster_collapse.toml" 
 "$granula" run "$out/c.toml" -o "$out/split" --threads 2 --set simulation.end_time=5e-5 \
   --set output.interval=2e-5 > /dev/null
 test -f "$out/split/checkpoint.bin"
+cp "$out/split/granule.json" "$out/first_granule.json"
 "$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/log.txt"
 grep -q "restarted from" "$out/log.txt"
+# The granule's wall time is the whole run's: the restart adds to the first part's.
+wall() { grep -o '"wall_time": [0-9.e+-]*' "$1" | cut -d' ' -f2; }
+awk -v a="$(wall "$out/first_granule.json")" -v b="$(wall "$out/split/granule.json")" 'BEGIN { exit !(b > a) }'
+grep -q "since the restart" "$out/log.txt"
+# A restart with nothing left to do adds (almost) nothing to it, and loses nothing of it.
+cp "$out/split/granule.json" "$out/second_granule.json"
+"$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > /dev/null
+awk -v a="$(wall "$out/second_granule.json")" -v b="$(wall "$out/split/granule.json")" 'BEGIN { exit !(b >= a) }'
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/split/history.csv")
 # The split run has one snapshot more (at its first end); the last ones are identical.
 last() { grep -o 'file="[^"]*"' "$1/particles.pvd" | tail -1 | cut -d'"' -f2; }
