@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -149,14 +150,26 @@ int main(int argc, char** argv) {
             if (!restart) {
                 std::ofstream resolved(o.outputDir / "case.toml");
                 resolved << "# resolved from " << caseFile << "\n" << c.toToml();
-            } else {
-                Schema stored;
-                const auto was = readCaseFile(o.outputDir / "case.toml", {}, stored).second;
-                for (const auto& k : changedKeys(was, c)) fmt::print("restart changes {}\n", k);
+            }
+            // A restart goes on with the case the run started with (its case.toml), changed
+            // only by this call's --set values, whatever CASE says now (a sweep passes its base
+            // case, which may have been edited since).
+            Schema storedSchema, resumedSchema;
+            std::optional<Case> resumed;
+            if (restart) {
+                const auto file = o.outputDir / "case.toml";
+                const Case was = readCaseFile(file, {}, storedSchema).second;
+                resumed = readCaseFile(file, overrides, resumedSchema).second;
+                for (const auto& k : changedKeys(was, *resumed))
+                    fmt::print("restart changes {}\n", k);
+                for (const auto& k : changedKeys(*resumed, c))
+                    fmt::print("note: {} now differs from the run's case.toml in {} (run's -> "
+                               "{}'s); the restart keeps the run's\n",
+                               caseFile, k, caseFile);
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
-            return type->run(c, o);
+            return type->run(resumed ? *resumed : c, o);
         }
         if (*analyze) {
             analyzeRun({runDir, snapshot, analyzeOut});

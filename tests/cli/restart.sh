@@ -26,4 +26,13 @@ diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/split/history.csv")
 last() { grep -o 'file="[^"]*"' "$1/particles.pvd" | tail -1 | cut -d'"' -f2; }
 test "$(grep -c DataSet "$out/split/particles.pvd")" -eq 7
 cmp "$out/straight/$(last "$out/straight")" "$out/split/$(last "$out/split")"
+# A restart goes on with the run's own case, even where the case file it names was edited since
+# (a sweep restarts its runs from the base case): it says so, and ends as the straight run.
+"$granula" run "$out/c.toml" -o "$out/edited" --threads 2 --set simulation.end_time=5e-5 \
+  --set output.interval=2e-5 > /dev/null
+sed -i 's/^damping = .*/damping = 0.05/' "$out/c.toml"
+"$granula" run "$out/c.toml" -o "$out/edited" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/elog.txt"
+grep -q "now differs from the run's case.toml in particles.damping" "$out/elog.txt"
+grep -q "^restart changes simulation.end_time: 5e-05 -> 0.0001$" "$out/elog.txt"
+diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/edited/history.csv")
 echo "restart ok"
