@@ -350,6 +350,7 @@ TEST(WetDry, ContactDriesOnceAlphaFallsAndNeverRewets) {
     EXPECT_EQ(flags() & kDry, 0);
     const Vec3 fWet = dem.particles().force[0];
     std::fill(alpha.begin(), alpha.end(), 0.2);
+    dem.setLiquidFraction({&g, &alpha}); // α changed
     dem.computeForces();
     EXPECT_NE(flags() & kDry, 0);
     const Vec3 fDry = dem.particles().force[0];
@@ -358,8 +359,96 @@ TEST(WetDry, ContactDriesOnceAlphaFallsAndNeverRewets) {
                     (std::numbers::pi * intersectionRadius2(r, r, 1.8 * r * 1.8 * r)),
                 m.cohesionDry - m.cohesionWet, 1e-6 * m.cohesionDry);
     std::fill(alpha.begin(), alpha.end(), 1.0);
+    dem.setLiquidFraction({&g, &alpha});
     dem.computeForces();
     EXPECT_NE(flags() & kDry, 0) << "a dried bond must not re-wet";
+}
+
+// The rule decided from the liquid blocks where they know the answer gives what interpolating
+// α at every contact point gives: random packings (mixed radii, inside and beyond the grid) on
+// α fields that are 1, 0, 1/2 ± tiny amounts, and random, for new contacts and for wet ones.
+TEST(WetDry, BlocksDecideAsTheInterpolationDoes) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(0, 1);
+    Material m = tableTwoMaterial();
+    Grid g{15, 13, 14, {-3 * r, -2 * r, -4 * r}, 1.7 * r};
+    for (int trial = 0; trial < 6; ++trial) {
+        Particles p;
+        const Vec3 span = g.extent() + 4 * r * Vec3(1, 1, 1);
+        for (int i = 0; i < 2500; ++i) {
+            const double ri = (trial % 2 ? 0.6 + 0.8 * u(rng) : 1.0) * r;
+            p.add(g.origin - 2 * r * Vec3(1, 1, 1) +
+                      Vec3(u(rng) * span.x, u(rng) * span.y, u(rng) * span.z),
+                  {}, ri, m.density);
+        }
+        Dem dem(std::move(p), m, {}, 0.1 * m.rayleighTime(r), 0.2 * r);
+        std::vector<double> alpha(g.cells());
+        // A drop (α = 1 inside, 0 outside) whose interface cells hold random values (kind 0),
+        // values within 5e-9 of 1/2 (kind 1), or layers of 1, 0 and 1/2 +- 1e-9 (kind 2).
+        const Vec3 centre = g.origin + 0.5 * g.extent();
+        auto fill = [&](int kind) {
+            for (int k = 0; k < g.nz; ++k)
+                for (int j = 0; j < g.ny; ++j)
+                    for (int i = 0; i < g.nx; ++i) {
+                        const double v = u(rng);
+                        const double dist = norm(g.cellCentre(i, j, k) - centre) - 5.0 * g.dx;
+                        double a = dist < -0.7 * g.dx ? 1.0 : dist > 0.7 * g.dx ? 0.0 : v;
+                        if (kind == 1 && a == v) a = 0.5 + (v - 0.5) * 1e-8;
+                        if (kind == 2)
+                            a = k % 11 < 5    ? 1.0
+                                : k % 11 < 10 ? 0.0
+                                              : 0.5 + (v < 0.5 ? -1e-9 : 1e-9);
+                        alpha[g.index(i, j, k)] = a;
+                    }
+        };
+        LiquidBlocks blocks;
+        const auto& list = dem.neighbors();
+        const Particles& q = dem.particles();
+        const LiquidFractionView view{&g, &alpha};
+        auto check = [&](const std::vector<std::uint8_t>& before, const char* what) {
+            long decided = 0, known = 0;
+            blocks.classify(view);
+            for (std::size_t i = 0; i < q.size(); ++i)
+                for (auto k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+                    const std::size_t j = list.neighbor[k];
+                    const Vec3 dx = q.position[i] - q.position[j];
+                    const double d = norm(dx), rs = q.radius[i] + q.radius[j];
+                    if (d >= rs) continue;
+                    const Vec3 n = dx / d;
+                    const Vec3 cp =
+                        q.position[i] -
+                        ((d * d + q.radius[i] * q.radius[i] - q.radius[j] * q.radius[j]) /
+                         (2.0 * d)) *
+                            n;
+                    const bool wet = view.at(cp) >= 0.5;
+                    std::uint8_t want = before[k];
+                    if (!(want & kTouching))
+                        want = wet ? kTouching : (kTouching | kDry);
+                    else if (!(want & kDry) && !wet)
+                        want |= kDry;
+                    ASSERT_EQ(int(list.flags[k]), int(want))
+                        << what << ", trial " << trial << ", pair " << i << "-" << j;
+                    ++decided;
+                    known += blocks.at(q.position[i]) != 0;
+                }
+            EXPECT_GT(decided, 100) << what;
+            EXPECT_GT(known, decided / 10) << what << ": the blocks decided too few to test them";
+        };
+        for (int kind = 0; kind < 3; ++kind) {
+            fill(kind);
+            dem.setLiquidFraction(view);
+            auto& flags = dem.neighbors().flags;
+            std::fill(flags.begin(), flags.end(), 0); // every contact new
+            std::vector<std::uint8_t> before = flags;
+            dem.computeForces();
+            check(before, "new contacts");
+            fill((kind + 1) % 3); // the same contacts, now touching: wet ones may dry
+            dem.setLiquidFraction(view);
+            before = flags;
+            dem.computeForces();
+            check(before, "touching contacts");
+        }
+    }
 }
 
 // The place an overlap blow-up names: the pair or wall of the largest overlap / min radius,

@@ -144,6 +144,13 @@ static inline std::uint8_t updateWetness(std::uint8_t fl, bool liquid, const Liq
     return fl;
 }
 
+// The same rule where it is known whether α ≥ 1/2 at the contact point.
+static inline std::uint8_t updateWetnessKnown(std::uint8_t fl, bool wet) {
+    if (!(fl & kTouching)) return wet ? kTouching : (kTouching | kDry);
+    if (!(fl & kDry) && !wet) fl |= kDry;
+    return fl;
+}
+
 // The pairs of particles begin..end-1 with their later neighbours. Everything the loop reads
 // is copied to locals first: the force and history stores could otherwise alias the engine's
 // members, and the compiler would reload them for every contact.
@@ -160,10 +167,13 @@ void Dem::pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnos
     const ContactLaw law = law_;
     const double dt = dt_;
     const LiquidFractionView liquid = liquid_;
+    const LiquidBlocks& blocks = blocks_;
+    const double reach = blocks.reach();
     for (std::size_t i = begin; i < end; ++i) {
         const Vec3 xi = x[i], vi = v[i];
         const double ri = r[i];
         Vec3 fi{};
+        std::int8_t block = 2; // where i sits: LiquidBlocks::at, looked up at its first contact
         for (std::uint32_t k = offset[i], kEnd = offset[i + 1]; k < kEnd; ++k) {
             const std::uint32_t j = nb[k];
             const Vec3 dx = xi - x[j];
@@ -179,8 +189,21 @@ void Dem::pairForces(std::size_t begin, std::size_t end, Vec3* f, ContactDiagnos
             const Vec3 n = dx * invDist;
             const double overlap = rs - dist;
             const double a2 = intersectionRadius2(ri, rj, d2, invDist * invDist);
-            fl[k] = updateWetness(fl[k], Liquid, liquid,
-                                  Liquid ? contactPoint(xi, n, dist, ri, rj) : xi);
+            if constexpr (Liquid) {
+                // The rule reads α only for a new contact or a wet one. Deep in the liquid or
+                // in a dried pore the blocks know the answer: the contact point lies within
+                // |d² + ri² − rj²| / 2d of xi.
+                const std::uint8_t was = fl[k];
+                if (!(was & kTouching) || !(was & kDry)) {
+                    if (block == 2) block = blocks.at(xi);
+                    fl[k] =
+                        block != 0 && std::abs(d2 + ri * ri - rj * rj) * (0.5 * invDist) <= reach
+                            ? updateWetnessKnown(was, block > 0)
+                            : updateWetness(was, true, liquid, contactPoint(xi, n, dist, ri, rj));
+                }
+            } else {
+                fl[k] = updateWetness(fl[k], false, liquid, xi);
+            }
             double elastic;
             const Vec3 fij = contactForce<FixedStiffness>(law, n, overlap, rbar, a2, vi - v[j], dt,
                                                           hist[k], fl[k] & kDry, elastic);

@@ -4,6 +4,7 @@
 // coupling fills. One call to step() is one DEM time step.
 #include "core/grid.hpp"
 #include "particles/contact_law.hpp"
+#include "particles/liquid_blocks.hpp"
 #include "particles/neighbor_list.hpp"
 #include "particles/particles.hpp"
 #include "particles/walls.hpp"
@@ -45,8 +46,12 @@ class Dem {
     void recordNextForces() { recordNext_ = true; }
     const ContactDiagnostics& diagnostics() const { return diag_; }
 
-    // Liquid fraction seen by the wet/dry cohesion rule; none: every contact is dry.
-    void setLiquidFraction(LiquidFractionView view) { liquid_ = view; }
+    // Liquid fraction seen by the wet/dry cohesion rule; none: every contact is dry. The view
+    // is read as it is at this call: call it again whenever α changes.
+    void setLiquidFraction(LiquidFractionView view) {
+        liquid_ = view;
+        blocks_.classify(view);
+    }
 
     double kineticEnergy() const;
     double time() const { return time_; }
@@ -99,6 +104,7 @@ class Dem {
     std::vector<Wall> walls_;
     NeighborList list_;
     LiquidFractionView liquid_;
+    LiquidBlocks blocks_; // where liquid_ decides the rule without interpolation
     double dt_;
     double time_ = 0.0;
     long steps_ = 0;
