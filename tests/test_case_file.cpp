@@ -177,3 +177,29 @@ TEST(CaseFile, ResolvedCaseOpensEachTableOnce) {
     s2.real("a.z", "", "z").defaultsTo(3.0);
     EXPECT_DOUBLE_EQ(parseCase(t, "resolved.toml", s2).real("a.z"), 3.0);
 }
+
+TEST(CaseFile, ChangedKeysNameEveryDifference) {
+    // What a restart reports: a changed value, a key set in one and unset in the other, and
+    // a changed element of an array of tables, each by its full name; nothing for equal cases.
+    const std::string walls = "[[walls]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n"
+                              "[[walls]]\npoint = [0.0, 0.0, 1e-3]\nnormal = [0.0, 0.0, -1.0]\n";
+    Schema s1 = demSchema(), s2 = demSchema(), s3 = demSchema();
+    const Case a = parseCase(std::string(kBase) + walls, "a.toml", s1);
+    EXPECT_TRUE(changedKeys(a, a).empty());
+    const Case b = parseCase(replace(std::string(kBase), "damping = 0.2", "damping = 0.1") +
+                                 replace(walls, "[0.0, 0.0, 1e-3]", "[0.0, 0.0, 2e-3]"),
+                             "b.toml", s2, {"dem.time_step=2e-8"});
+    const auto d = changedKeys(a, b);
+    ASSERT_EQ(d.size(), 3u) << ::testing::PrintToString(d);
+    EXPECT_EQ(d[0], "dem.time_step: (not set) -> 2e-08");
+    EXPECT_EQ(d[1], "particles.damping: 0.2 -> 0.1");
+    EXPECT_EQ(d[2], "walls[1].point: [0.0, 0.0, 0.001] -> [0.0, 0.0, 0.002]");
+    // The other way round, and with a wall fewer.
+    const Case c =
+        parseCase(std::string(kBase) + walls.substr(0, walls.find("[[walls]]", 2)), "c.toml", s3);
+    const auto e = changedKeys(a, c);
+    ASSERT_EQ(e.size(), 4u) << ::testing::PrintToString(e); // with its two defaults
+    EXPECT_EQ(e[0], "walls[1].cohesion: true -> (none)");
+    EXPECT_EQ(e[2], "walls[1].normal: [0.0, 0.0, -1.0] -> (none)");
+    EXPECT_EQ(e[3], "walls[1].point: [0.0, 0.0, 0.001] -> (none)");
+}

@@ -27,15 +27,25 @@ std::string attribute(const std::string& line, const std::string& name) {
                                     : line.substr(at + key.size(), end - at - key.size());
 }
 
-std::filesystem::path lastSnapshot(const std::filesystem::path& dir) {
+// The run's last particle snapshot: the last entry of particles.pvd (a file a stopped session
+// wrote after its last checkpoint may still lie in vtk/), else the last in vtk/; none if none.
+std::optional<std::filesystem::path> lastSnapshot(const std::filesystem::path& dir) {
     std::filesystem::path last;
+    {
+        std::ifstream in(dir / "particles.pvd");
+        std::string line;
+        while (std::getline(in, line))
+            if (const std::string file = attribute(line, "file"); !file.empty()) last = dir / file;
+    }
+    if (!last.empty() && std::filesystem::exists(last)) return last;
+    last.clear();
     if (std::filesystem::is_directory(dir / "vtk"))
         for (const auto& e : std::filesystem::directory_iterator(dir / "vtk"))
             if (e.path().extension() == ".vtu" &&
                 e.path().filename().string().rfind("particles_", 0) == 0 &&
                 (last.empty() || e.path().filename() > last.filename()))
                 last = e.path();
-    if (last.empty()) throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
+    if (last.empty()) return std::nullopt;
     return last;
 }
 
@@ -89,13 +99,18 @@ std::optional<double> historyValueAt(const std::filesystem::path& csv, const std
 
 std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
     const std::filesystem::path& dir = o.runDir;
-    const std::filesystem::path last = lastSnapshot(dir);
-    const std::filesystem::path snapshot = o.snapshot.empty() ? last : o.snapshot;
+    const auto last = lastSnapshot(dir);
+    if (o.snapshot.empty() && !last)
+        throw std::runtime_error("no particle snapshot in " + (dir / "vtk").string());
+    const std::filesystem::path snapshot = o.snapshot.empty() ? *last : o.snapshot;
     const bool isLast =
-        std::filesystem::exists(snapshot) && std::filesystem::equivalent(snapshot, last);
-    // An earlier snapshot's granule goes beside the run's, not over it.
+        last && std::filesystem::exists(snapshot) && std::filesystem::equivalent(snapshot, *last);
+    // The run's own files are measured again only where the run wrote them (it finished):
+    // a granule.json in the run's directory is what tells a sweep the run is done. An earlier
+    // snapshot's granule, or one of a run that has not finished, goes beside them.
+    const bool finished = std::filesystem::exists(dir / "granule.json");
     const std::filesystem::path out = !o.outputDir.empty() ? o.outputDir
-                                      : isLast             ? dir
+                                      : isLast && finished ? dir
                                                            : dir / "analysis" / snapshot.stem();
     std::filesystem::create_directories(out);
     const auto s = readParticlesVtu(snapshot);
@@ -118,11 +133,26 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         facts.liquidLeft = historyValueAt(dir / "history.csv", "liquid_left", *t);
         if (facts.liquidLeft && endLiquid) facts.dry = *facts.liquidLeft < *endLiquid;
     }
-    // The run's wall time is the run's: kept from its own granule.json for its last snapshot.
-    if (isLast && std::filesystem::exists(dir / "granule.json")) {
+    // For its last snapshot, what the run itself recorded stands where nothing else says it
+    // (a case.toml this version cannot read: then no end_liquid_fraction, so no "dry"), and the
+    // wall time is always the run's.
+    if (isLast && finished) {
         const auto was = readFlatJson(dir / "granule.json");
-        if (const auto w = was.find("wall_time"); w != was.end())
-            facts.wallTime = std::stod(w->second);
+        auto number = [&](const char* key) -> std::optional<double> {
+            const auto it = was.find(key);
+            if (it == was.end()) return std::nullopt;
+            try {
+                return std::stod(it->second);
+            } catch (const std::exception&) {
+                return std::nullopt;
+            }
+        };
+        if (const auto w = number("wall_time")) facts.wallTime = *w;
+        if (!facts.liquidLeft) facts.liquidLeft = number("liquid_left");
+        if (!facts.dry)
+            if (const auto d = number("dry")) facts.dry = *d != 0.0;
+        if (facts.simulatedTime == 0)
+            if (const auto t = number("simulated_time")) facts.simulatedTime = *t;
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -19,35 +19,6 @@
 
 using namespace granula;
 
-// The keys whose values differ between two resolved cases of one type, as "key: old -> new"
-// (a restart keeps the case it started with; what --set changes is printed).
-static std::vector<std::string> changedKeys(const Case& was, const Case& now) {
-    auto values = [](const Case& c) {
-        std::map<std::string, std::string> m;
-        std::istringstream in(c.toToml());
-        std::string section, line;
-        while (std::getline(in, line)) {
-            if (line.size() > 1 && line.front() == '[') {
-                section = line.substr(1, line.find(']') - 1);
-                continue;
-            }
-            const auto eq = line.find(" = ");
-            if (line.empty() || line.front() == '#' || eq == std::string::npos) continue;
-            std::string v = line.substr(eq + 3);
-            if (const auto hash = v.find(" #"); hash != std::string::npos) v.erase(hash);
-            while (!v.empty() && v.back() == ' ') v.pop_back();
-            m[(section.empty() ? "" : section + ".") + line.substr(0, eq)] = v;
-        }
-        return m;
-    };
-    const auto a = values(was), b = values(now);
-    std::vector<std::string> changed;
-    for (const auto& [key, v] : b)
-        if (const auto w = a.find(key); w == a.end() || w->second != v)
-            changed.push_back(key + ": " + (w == a.end() ? "(none)" : w->second) + " -> " + v);
-    return changed;
-}
-
 static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
     return std::filesystem::path("runs") / caseFile.stem();
 }
@@ -156,10 +127,18 @@ int main(int argc, char** argv) {
             // case, which may have been edited since).
             Schema storedSchema, resumedSchema;
             std::optional<Case> resumed;
+            const CaseType* runType = type;
             if (restart) {
                 const auto file = o.outputDir / "case.toml";
                 const Case was = readCaseFile(file, {}, storedSchema).second;
-                resumed = readCaseFile(file, overrides, resumedSchema).second;
+                auto [storedType, withSet] = readCaseFile(file, overrides, resumedSchema);
+                if (storedType != type)
+                    throw CaseError("", fmt::format("--restart: {} is a \"{}\" case, the run in {} "
+                                                    "a \"{}\" one",
+                                                    caseFile, type->name, o.outputDir.string(),
+                                                    storedType->name));
+                runType = storedType;
+                resumed = std::move(withSet);
                 for (const auto& k : changedKeys(was, *resumed))
                     fmt::print("restart changes {}\n", k);
                 for (const auto& k : changedKeys(*resumed, c))
@@ -169,7 +148,7 @@ int main(int argc, char** argv) {
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
-            return type->run(resumed ? *resumed : c, o);
+            return runType->run(resumed ? *resumed : c, o);
         }
         if (*analyze) {
             analyzeRun({runDir, snapshot, analyzeOut});

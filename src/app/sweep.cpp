@@ -182,8 +182,10 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     auto status = [&](std::size_t i) -> std::string {
         const auto& r = results[i];
         if (r.empty()) {
-            const auto log = dir / st.runs[i].name / "log.txt";
-            if (!std::filesystem::exists(log)) return "not started";
+            const auto rd = dir / st.runs[i].name;
+            const auto log = rd / "log.txt"; // a sweep's own runs; SLURM tasks log beside it
+            if (!std::filesystem::exists(log) && !std::filesystem::exists(rd / "history.csv"))
+                return "not started";
             const double f = lastProgressFraction(log);
             return f > 0 ? fmt::format("unfinished ({:.0f} %)", 100 * f) : "unfinished";
         }

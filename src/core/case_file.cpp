@@ -209,7 +209,7 @@ std::string formatValue(const CaseValue& v) {
     struct V {
         std::string operator()(std::monostate) const { return "(unset)"; }
         std::string operator()(double d) const {
-            std::string s = fmt::format("{:.12g}", d);
+            std::string s = fmt::format("{}", d); // the shortest text that reads back exactly
             if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
             return s;
         }
@@ -259,7 +259,7 @@ std::string Case::toToml() const {
                                   : leaf + " = " + formatValue(e.value);
             std::string note = e.spec->unit.empty() ? "" : e.spec->unit;
             if (!e.given) note += note.empty() ? "default" : ", default";
-            out << fmt::format("{:<44}", val);
+            out << fmt::format("{:<44}", val) << (val.size() >= 44 && !note.empty() ? " " : "");
             if (!note.empty()) out << "# " << note;
             out << "\n";
         }
@@ -271,6 +271,60 @@ std::string Case::toToml() const {
             emit(el, name, true);
         }
     return out.str();
+}
+
+std::vector<std::string> changedKeys(const Case& was, const Case& now) {
+    // Every key of Case::toToml() with its value text: tables, the elements of arrays of
+    // tables by their index (walls[1].point), keys left unset as "(not set)".
+    auto values = [](const Case& c) {
+        std::map<std::string, std::string> m;
+        std::map<std::string, int> elements;
+        std::istringstream in(c.toToml());
+        std::string section, line;
+        while (std::getline(in, line)) {
+            if (line.rfind("[[", 0) == 0) {
+                const std::string name = line.substr(2, line.find("]]") - 2);
+                section = fmt::format("{}[{}]", name, elements[name]++);
+                continue;
+            }
+            if (line.rfind("[", 0) == 0) {
+                section = line.substr(1, line.find(']') - 1);
+                continue;
+            }
+            const std::string prefix = section.empty() ? "" : section + ".";
+            if (const auto unset = line.find(" (not set)");
+                line.rfind("# ", 0) == 0 && unset != std::string::npos) {
+                m[prefix + line.substr(2, unset - 2)] = "(not set)";
+                continue;
+            }
+            const auto eq = line.find(" = ");
+            if (line.empty() || line.front() == '#' || eq == std::string::npos) continue;
+            // The value ends at a comment outside a string.
+            std::string v;
+            bool quoted = false;
+            for (const char ch : line.substr(eq + 3)) {
+                if (ch == '"') quoted = !quoted;
+                if (ch == '#' && !quoted) break;
+                v += ch;
+            }
+            while (!v.empty() && v.back() == ' ') v.pop_back();
+            m[prefix + line.substr(0, eq)] = v;
+        }
+        return m;
+    };
+    const auto a = values(was), b = values(now);
+    std::vector<std::string> changed;
+    auto valueOf = [](const std::map<std::string, std::string>& m, const std::string& k) {
+        const auto it = m.find(k);
+        return it == m.end() ? std::string("(none)") : it->second;
+    };
+    std::map<std::string, int> keys;
+    for (const auto& [k, v] : a) keys[k];
+    for (const auto& [k, v] : b) keys[k];
+    for (const auto& [k, n] : keys)
+        if (valueOf(a, k) != valueOf(b, k))
+            changed.push_back(k + ": " + valueOf(a, k) + " -> " + valueOf(b, k));
+    return changed;
 }
 
 // ---- parsing --------------------------------------------------------------------------------

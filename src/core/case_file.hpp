@@ -121,6 +121,10 @@ Case loadCase(const std::filesystem::path& file, const Schema& schema,
               const std::vector<std::string>& overrides = {});
 
 std::string formatValue(const CaseValue& v);
+// The keys whose values differ between two resolved cases of one schema, each as
+// "key: old -> new" (arrays of tables by element, "walls[1].point"; an unset key as
+// "(not set)", one only in one case as "(none)"), in key order.
+std::vector<std::string> changedKeys(const Case& was, const Case& now);
 
 // Reads and parses a TOML file (a case or a study); a syntax error names the line. `what`
 // names the file's role in the message ("case file", "study file").

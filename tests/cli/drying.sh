@@ -19,7 +19,8 @@ grep -q '"touches_box": [01]' "$out/dry/granule.json"
 # ... and keeps what the run knew at that snapshot: dry, the liquid left, the times.
 grep -q '"liquid_left": 0.000' "$out/dry/granule.json"
 grep -q '"dry": 1' "$out/dry/granule.json"
-grep -q '"wall_time": [1-9]' "$out/dry/granule.json"
+wall=$(grep -o '"wall_time": [0-9.e+-]*' "$out/dry/granule.json" | cut -d' ' -f2)
+awk -v w="$wall" 'BEGIN { exit !(w > 0.01) }'
 # An earlier snapshot is measured beside the run's granule, not over it, with its own time
 # and the liquid left then (from particles.pvd and history.csv).
 cp "$out/dry/granule.json" "$out/granule_before.json"
@@ -34,6 +35,11 @@ grep -q "in $out/dry/analysis/particles_00001" "$out/early.txt"
 # A case.toml it cannot read (here an unknown key) only costs the box: analyze still measures.
 echo 'not_a_key = 1' >> "$out/dry/case.toml"
 "$granula" analyze "$out/dry" 2>&1 >/dev/null | grep -q "distance to the box is not measured"
+grep -q '"dry": 1' "$out/dry/granule.json" # what the run recorded stands
+# Any snapshot, also of a run that wrote none of its own.
+"$granula" run "$c" -o "$out/novtk" --threads 1 --set simulation.end_time=2e-4 --set output.vtk=false > /dev/null
+"$granula" analyze "$out/novtk" --snapshot "$out/dry/vtk/particles_00001.vtu" -o "$out/any" > /dev/null
+test -s "$out/any/granule.json"
 head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
 # A gravity the capillary step cannot carry: stopped with rc 3, naming the quantity, the step
 # and the place, the last good state on disk.

@@ -35,4 +35,8 @@ sed -i 's/^damping = .*/damping = 0.05/' "$out/c.toml"
 grep -q "now differs from the run's case.toml in particles.damping" "$out/elog.txt"
 grep -q "^restart changes simulation.end_time: 5e-05 -> 0.0001$" "$out/elog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/edited/history.csv")
+# A restart naming a case of another type is refused, naming both.
+if msg=$("$granula" run "$src/tests/cases/tiny_drop.toml" -o "$out/split" --restart 2>&1); then
+  echo "a drying case restarted a DEM run"; exit 1; fi
+grep -q 'is a "drying" case, the run in .* a "dem" one' <<<"$msg" || { echo "message: $msg"; exit 1; }
 echo "restart ok"
