@@ -178,6 +178,7 @@ void DragCoupling(benchmark::State& state) {
         coupling.apply(p, &split);
         benchmark::DoNotOptimize(split.fluidVelocity.data());
     }
+    omp_set_num_threads(omp_get_num_procs()); // the next benchmark's default
     state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));
     state.SetLabel(c.drag ? "capillary and drag" : "capillary only");
 }
