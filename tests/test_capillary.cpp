@@ -657,10 +657,13 @@ TEST(Coupling, TransferInterpolatorIsTheStencilsInterpolationToTheBit) {
         std::vector<double> alpha(g.cells());
         for (std::size_t c = 0; c < g.cells(); ++c)
             alpha[c] = c % 4 == 0 ? 0.0 : std::abs(any(rng)); // a few cells without liquid
-        const std::vector<double> dry(g.cells(), 0.0);
+        const std::vector<double> dry(g.cells(), 0.0), wet(g.cells(), 1.0);
+        std::vector<double> halves(g.cells()); // blocks of equal and of unequal α
+        for (std::size_t c = 0; c < g.cells(); ++c) halves[c] = (c / 3) % 2 ? 1.0 : 0.5;
         const std::vector<double>* none = nullptr;
         for (const std::vector<double>* liquid :
-             {none, (const std::vector<double>*)&alpha, (const std::vector<double>*)&dry}) {
+             {none, (const std::vector<double>*)&alpha, (const std::vector<double>*)&dry,
+              (const std::vector<double>*)&wet, (const std::vector<double>*)&halves}) {
             const TransferInterpolator read(g, field, liquid);
             const Vec3 lo = g.origin - 2.0 * g.dx * Vec3(1, 1, 1),
                        span = g.extent() + 4.0 * g.dx * Vec3(1, 1, 1);
