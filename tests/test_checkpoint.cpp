@@ -80,9 +80,17 @@ TEST(HistoryCsv, ResumeKeepsTheRowsUpToTheCheckpointAndRefusesOtherColumns) {
     std::ifstream in(file);
     const std::string text((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(text, "time,a\n0,0\n0.1,1\n0.2,2\n0.25,7\n");
-    // A run started by a version with other columns cannot go on with this one's rows.
+    // A history of a version that wrote fewer columns goes on under this one's header, its
+    // rows padded with nan; one with other columns is refused.
+    {
+        HistoryCsv h = HistoryCsv::resume(file, {"time", "a", "b", "c"}, 0.1);
+        h.row({0.15, 3, 4, 5});
+    }
+    std::ifstream again(file);
+    const std::string padded((std::istreambuf_iterator<char>(again)), {});
+    EXPECT_EQ(padded, "time,a,b,c\n0,0,nan,nan\n0.1,1,nan,nan\n0.15,3,4,5\n");
     try {
-        HistoryCsv::resume(file, {"time", "a", "b"}, 0.2);
+        HistoryCsv::resume(file, {"time", "b"}, 0.2);
         FAIL() << "resumed a history of other columns";
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("other columns"), std::string::npos) << e.what();

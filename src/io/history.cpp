@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace granula {
@@ -24,24 +25,32 @@ HistoryCsv::HistoryCsv(const std::filesystem::path& file, std::size_t columns,
 HistoryCsv HistoryCsv::resume(const std::filesystem::path& file,
                               const std::vector<std::string>& columns, double time) {
     std::ifstream in(file);
-    std::string line, kept;
+    std::string want;
+    for (std::size_t i = 0; i < columns.size(); ++i) want += (i ? "," : "") + columns[i];
+    std::string line, kept, pad;
     bool header = true;
     while (std::getline(in, line)) {
         if (header) {
-            // Rows of another width would follow rows of this one under the old header.
-            std::string want;
-            for (std::size_t i = 0; i < columns.size(); ++i) want += (i ? "," : "") + columns[i];
-            if (line != want)
-                throw std::runtime_error(
-                    file.string() +
-                    " has other columns than this version of granula writes (the run was "
-                    "started by another version): continue it with that version, or start it "
-                    "again");
+            // A history of an earlier version that wrote fewer columns goes on under this
+            // version's header, its rows with nan where they have no value; rows of another
+            // width would otherwise follow rows of this one under the old header.
+            if (line != want) {
+                if (want.rfind(line + ",", 0) != 0)
+                    throw std::runtime_error(
+                        file.string() +
+                        " has other columns than this version of granula writes (the run was "
+                        "started by another version): continue it with that version, or start "
+                        "it again");
+                for (auto c = std::count(line.begin(), line.end(), ',') + 1;
+                     c < std::ptrdiff_t(columns.size()); ++c)
+                    pad += ",nan";
+            }
+            kept += want + "\n";
+            header = false;
+            continue;
         }
-        if (header ||
-            std::stod(line.substr(0, line.find(','))) <= time * (1 + 1e-9)) // written to 10 digits
-            kept += line + "\n";
-        header = false;
+        if (std::stod(line.substr(0, line.find(','))) <= time * (1 + 1e-9)) // written to 10 digits
+            kept += line + pad + "\n";
     }
     if (kept.empty()) return HistoryCsv(file, columns);
     return HistoryCsv(file, columns.size(), kept);
