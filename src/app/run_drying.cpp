@@ -167,7 +167,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     HistoryCsv history =
         o.restart ? HistoryCsv::resume(o.outputDir / "history.csv", columns, fluid.time())
                   : HistoryCsv(o.outputDir / "history.csv", columns);
-    // The momentum budget, summed from the start of this run (a restart starts it again).
+    // The momentum budget, summed from the start of the run.
     std::optional<HistoryCsv> budget;
     if (fluid.options().momentumBudget) {
         std::vector<std::string> cols = {"time"};
@@ -180,7 +180,35 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                            ? HistoryCsv::resume(file, cols, fluid.time())
                            : HistoryCsv(file, cols));
     }
-    const Vec3 fluidMomentumAtStart = fluid.momentum();
+    // The momentum budget's sums go on across a restart (kept in the checkpoint), as its rows do.
+    Vec3 fluidMomentumAtStart = fluid.momentum();
+    auto budgetTerms = [&] {
+        const MomentumBudget& b = fluid.momentumBudget();
+        const auto& pm = run.particleMomentum();
+        return std::vector<Vec3>{fluidMomentumAtStart,
+                                 b.outside,
+                                 b.interface,
+                                 b.advection,
+                                 b.force,
+                                 b.viscous,
+                                 b.surface,
+                                 b.pressure,
+                                 pm.coupling,
+                                 pm.change,
+                                 pm.centreShiftEvaporation,
+                                 pm.centreShiftFlow};
+    };
+    if (o.restart && budget) {
+        const CheckpointReader r(checkpointFile);
+        if (r.has("budget.momentum")) {
+            const auto v = r.read<Vec3>("budget.momentum");
+            if (v.size() == 12) {
+                fluidMomentumAtStart = v[0];
+                fluid.restoreMomentumBudget({v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
+                run.restoreParticleMomentum({v[8], v[9], v[10], v[11]});
+            }
+        }
+    }
     auto checkpoint = [&] {
         CheckpointWriter w(checkpointFile);
         saveDem(w, dem);
@@ -201,6 +229,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
         w.value("run.wall_seconds", wallSoFar());
+        if (budget) w.write("budget.momentum", budgetTerms());
         w.commit();
     };
     auto writeFluid = [&](const std::filesystem::path& file) {

@@ -90,6 +90,7 @@ class DryingRun {
         Vec3 centreShiftEvaporation, centreShiftFlow;
     };
     const ParticleMomentum& particleMomentum() const { return particleMomentum_; }
+    void restoreParticleMomentum(const ParticleMomentum& m) { particleMomentum_ = m; }
     // Wall seconds spent so far in each part of the step (the coupling is inside the DEM).
     struct Timing {
         double evaporation = 0, fluid = 0, dem = 0, coupling = 0, transfer = 0;

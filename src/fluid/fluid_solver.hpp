@@ -201,6 +201,8 @@ class FluidSolver {
     double divergenceNorm() const; // max |∇·u| Δt-free, 1/s
     // Kept only with FluidOptions::momentumBudget.
     const MomentumBudget& momentumBudget() const { return budget_; }
+    // Restart: the budget summed before the checkpoint.
+    void restoreMomentumBudget(const MomentumBudget& b) { budget_ = b; }
     const EnergyBudget& energyBudget() const { return energyBudget_; }
 
   private:
