@@ -22,6 +22,21 @@ for lv in ls:
         label = None if lv is None else f"{llabel} = {lv / lref:.3g}"
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
 ax.set_xscale("log")
+# Ticks at the study's own values (1/10, 1/3, 1, ... of the reference), not at powers of ten.
+from fractions import Fraction  # noqa: E402
+
+
+def tick_label(v):
+    f = Fraction(v).limit_denominator(12)
+    if abs(float(f) - v) > 1e-3 * v:  # values given to a few digits (2.3567e-3 of 7.07e-3)
+        return f"{v:.3g}"
+    return str(f.numerator) if f.denominator == 1 else f"{f.numerator}/{f.denominator}"
+
+
+ax.set_xticks([v / xref for v in xs])
+ax.set_xticklabels([tick_label(v / xref) for v in xs])
+ax.minorticks_off()
+ax.set_xlim(min(xs) / xref / 1.4, max(xs) / xref * 1.4)
 ax.set_xlabel(xlabel)
 ax.set_ylabel(y.replace("_", " "))
 if lines:
