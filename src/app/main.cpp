@@ -19,6 +19,28 @@
 
 using namespace granula;
 
+// The resolved case, written where the run starts. A data file named relative to the case
+// (insertion.positions_file) is named relative to the run's directory in it, so that a restart
+// from this file finds it.
+static void writeResolvedCase(const std::filesystem::path& dir, const std::string& caseFile,
+                              const Case& c, const Schema& caseSchema,
+                              std::vector<std::string> overrides) {
+    Schema schema;
+    std::optional<Case> moved;
+    if (caseSchema.find("insertion.positions_file") && c.has("insertion.positions_file")) {
+        const std::filesystem::path data = c.text("insertion.positions_file");
+        if (data.is_relative()) {
+            const auto from = std::filesystem::absolute(caseFile).parent_path() / data;
+            overrides.push_back(
+                "insertion.positions_file=" +
+                std::filesystem::relative(from, std::filesystem::absolute(dir)).string());
+            moved = readCaseFile(caseFile, overrides, schema).second;
+        }
+    }
+    std::ofstream resolved(dir / "case.toml");
+    resolved << "# resolved from " << caseFile << "\n" << (moved ? *moved : c).toToml();
+}
+
 static std::filesystem::path defaultOutput(const std::filesystem::path& caseFile) {
     return std::filesystem::path("runs") / caseFile.stem();
 }
@@ -94,15 +116,14 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
 
     try {
-        if (*run || *info) {
+        if (*info) {
             Schema schema;
-            auto [type, c] = readCaseFile(caseFile, overrides, schema);
-            if (*info) {
-                fmt::print("# {} (type \"{}\": {})\n{}", caseFile, type->name, type->doc,
-                           c.toToml());
-                type->info(c);
-                return 0;
-            }
+            const auto [type, c] = readCaseFile(caseFile, overrides, schema);
+            fmt::print("# {} (type \"{}\": {})\n{}", caseFile, type->name, type->doc, c.toToml());
+            type->info(c);
+            return 0;
+        }
+        if (*run) {
             RunOptions o;
             // A restart continues in the run's own directory: -o, or the folder of its case.toml.
             o.outputDir = !outDir.empty() ? std::filesystem::path(outDir)
@@ -111,44 +132,52 @@ int main(int argc, char** argv) {
             o.threads = threads;
             o.overrides = overrides;
             o.restart = restart;
-            if (restart && !std::filesystem::exists(o.outputDir / "checkpoint.bin"))
+            if (!restart) {
+                Schema schema;
+                const auto [type, c] = readCaseFile(caseFile, overrides, schema);
+                std::filesystem::create_directories(o.outputDir);
+                writeResolvedCase(o.outputDir, caseFile, c, schema, overrides);
+                fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
+                           o.outputDir.string(), omp_get_max_threads());
+                return type->run(c, o);
+            }
+            if (!std::filesystem::exists(o.outputDir / "checkpoint.bin"))
                 throw CaseError("",
                                 fmt::format("--restart: no checkpoint.bin in {} (give the run's "
                                             "directory with -o, or its case.toml)",
                                             o.outputDir.string()));
-            std::filesystem::create_directories(o.outputDir);
-            // A restart keeps the case the run started with; --set changes are printed.
-            if (!restart) {
-                std::ofstream resolved(o.outputDir / "case.toml");
-                resolved << "# resolved from " << caseFile << "\n" << c.toToml();
-            }
             // A restart goes on with the case the run started with (its case.toml), changed
             // only by this call's --set values, whatever CASE says now (a sweep passes its base
-            // case, which may have been edited since).
-            Schema storedSchema, resumedSchema;
-            std::optional<Case> resumed;
-            const CaseType* runType = type;
-            if (restart) {
-                const auto file = o.outputDir / "case.toml";
-                const Case was = readCaseFile(file, {}, storedSchema).second;
-                auto [storedType, withSet] = readCaseFile(file, overrides, resumedSchema);
-                if (storedType != type)
-                    throw CaseError("", fmt::format("--restart: {} is a \"{}\" case, the run in {} "
-                                                    "a \"{}\" one",
-                                                    caseFile, type->name, o.outputDir.string(),
-                                                    storedType->name));
-                runType = storedType;
-                resumed = std::move(withSet);
-                for (const auto& k : changedKeys(was, *resumed))
-                    fmt::print("restart changes {}\n", k);
-                for (const auto& k : changedKeys(*resumed, c))
-                    fmt::print("note: {} now differs from the run's case.toml in {} (run's -> "
-                               "{}'s); the restart keeps the run's\n",
-                               caseFile, k, caseFile);
+            // case, which may have been edited since, or may no longer read).
+            const auto file = o.outputDir / "case.toml";
+            Schema storedSchema, resumedSchema, namedSchema;
+            const Case was = readCaseFile(file, {}, storedSchema).second;
+            const auto [type, resumed] = readCaseFile(file, overrides, resumedSchema);
+            for (const auto& k : changedKeys(was, resumed)) fmt::print("restart changes {}\n", k);
+            if (!std::filesystem::exists(caseFile)) {
+                fmt::print("note: {} is gone; the restart keeps the run's case.toml\n", caseFile);
+            } else if (!std::filesystem::equivalent(caseFile, file)) {
+                try {
+                    const auto [namedType, named] = readCaseFile(caseFile, overrides, namedSchema);
+                    if (namedType != type)
+                        throw CaseError("", fmt::format("--restart: {} is a \"{}\" case, the run "
+                                                        "in {} a \"{}\" one",
+                                                        caseFile, namedType->name,
+                                                        o.outputDir.string(), type->name));
+                    for (const auto& k : changedKeys(resumed, named))
+                        fmt::print("note: {} now differs from the run's case.toml in {} (run's "
+                                   "-> {}'s); the restart keeps the run's\n",
+                                   caseFile, k, caseFile);
+                } catch (const CaseError& e) {
+                    if (std::string(e.what()).find("--restart:") != std::string::npos) throw;
+                    fmt::print("note: {} does not read ({}); the restart keeps the run's "
+                               "case.toml\n",
+                               caseFile, e.what());
+                }
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
-            return runType->run(resumed ? *resumed : c, o);
+            return type->run(resumed, o);
         }
         if (*analyze) {
             analyzeRun({runDir, snapshot, analyzeOut});

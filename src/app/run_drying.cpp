@@ -200,13 +200,15 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     };
     if (o.restart && budget) {
         const CheckpointReader r(checkpointFile);
-        if (r.has("budget.momentum")) {
-            const auto v = r.read<Vec3>("budget.momentum");
-            if (v.size() == 12) {
-                fluidMomentumAtStart = v[0];
-                fluid.restoreMomentumBudget({v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
-                run.restoreParticleMomentum({v[8], v[9], v[10], v[11]});
-            }
+        const auto v =
+            r.has("budget.momentum") ? r.read<Vec3>("budget.momentum") : std::vector<Vec3>{};
+        if (v.size() == 12) {
+            fluidMomentumAtStart = v[0];
+            fluid.restoreMomentumBudget({v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
+            run.restoreParticleMomentum({v[8], v[9], v[10], v[11]});
+        } else {
+            fmt::print("note: the checkpoint holds no momentum budget (it was off, or written by "
+                       "an earlier version): the momentum budget starts at the restart\n");
         }
     }
     auto checkpoint = [&] {

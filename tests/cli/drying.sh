@@ -78,20 +78,15 @@ drag=(--set drag.enabled=true)
 "$granula" run "$c" -o "$out/db" --threads 2 "${drag[@]}" --set simulation.end_time=5e-4 > /dev/null
 "$granula" run "$out/db/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > /dev/null
 diff <(tail -1 "$out/da/history.csv") <(tail -1 "$out/db/history.csv")
-# The momentum budget's sums go on across a restart: the same last row as a straight run.
+# The momentum budget's sums go on across a restart: the same last row as a straight run
+# (split at 0.5 ms, a history time the straight run reaches exactly; at 0.3 ms its sum of
+# intervals is 0.30000000000000003 ms, and the step sequences part in the last digits).
 mb=(--set output.momentum_budget=true)
 "$granula" run "$c" -o "$out/ma" --threads 1 "${mb[@]}" --set simulation.end_time=6e-4 > /dev/null
-"$granula" run "$c" -o "$out/mb" --threads 1 "${mb[@]}" --set simulation.end_time=3e-4 > /dev/null
+"$granula" run "$c" -o "$out/mb" --threads 1 "${mb[@]}" --set simulation.end_time=5e-4 > /dev/null
 "$granula" run "$out/mb/case.toml" --restart --threads 1 --set simulation.end_time=6e-4 > /dev/null
-# (to 1e-6 of the row's largest term: the terms that sum to round-off, ~1e-26 kg m/s, differ
-# in their last digits; a budget that started again at the restart misses by half its size)
-/usr/bin/python3 - "$out/ma/momentum_budget.csv" "$out/mb/momentum_budget.csv" <<'PY'
-import sys
-a, b = ([float(x) for x in open(f).read().split()[-1].split(",")] for f in sys.argv[1:])
-# momentum terms (kg m/s), then the two centre shifts (m): each against its own kind
-groups = [range(1, len(a) - 6), range(len(a) - 6, len(a))]
-bad = [i for g in groups for i in g
-       if abs(a[i] - b[i]) > 1e-6 * max(abs(a[j]) for j in g)]
-sys.exit(f"momentum budget columns {bad} differ after the restart" if bad else 0)
-PY
+diff <(tail -1 "$out/ma/momentum_budget.csv") <(tail -1 "$out/mb/momentum_budget.csv")
+# A budget switched on at a restart starts from there, and says so.
+"$granula" run "$out/b/case.toml" --restart --threads 1 "${mb[@]}" --set simulation.end_time=1.1e-3 > "$out/nb.txt"
+grep -q "momentum budget starts at the restart" "$out/nb.txt"
 echo "drying ok"

@@ -35,6 +35,34 @@ sed -i 's/^damping = .*/damping = 0.05/' "$out/c.toml"
 grep -q "now differs from the run's case.toml in particles.damping" "$out/elog.txt"
 grep -q "^restart changes simulation.end_time: 5e-05 -> 0.0001$" "$out/elog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/edited/history.csv")
+# A case file that no longer reads does not block the restart: the run's own case.toml goes on.
+"$granula" run "$out/c.toml" -o "$out/broken" --threads 2 --set simulation.end_time=5e-5 \
+  --set output.interval=2e-5 > /dev/null
+cp "$out/c.toml" "$out/c_good.toml"
+echo "not_a_key = 1" >> "$out/c.toml"
+"$granula" run "$out/c.toml" -o "$out/broken" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/blog.txt"
+grep -q "does not read" "$out/blog.txt"
+cp "$out/c_good.toml" "$out/c.toml"
+# A data file named relative to the case is found again when the run restarts from its own
+# case.toml, in another folder.
+mkdir -p "$out/data" "$out/deep/runs"
+cat > "$out/data/p.data" <<'DATA'
+LAMMPS data file
+
+3 atoms
+1 atom types
+
+Atoms
+
+1 1 2e-05 2000 4.9e-4 5e-4 5e-4
+2 1 2e-05 2000 5.1e-4 5e-4 5e-4
+3 1 2e-05 2000 5e-4 5.19e-4 5e-4
+DATA
+sed -e 's|^\[insertion\]|[insertion]\npositions_file = "p.data"|' -e '/^solid_fraction/d' "$out/c.toml" > "$out/data/pf.toml"
+"$granula" run "$out/data/pf.toml" -o "$out/deep/runs/pf" --threads 1 --set simulation.end_time=5e-5 \
+  --set output.interval=2e-5 > /dev/null
+grep -q 'positions_file = "../../../data/p.data"' "$out/deep/runs/pf/case.toml"
+"$granula" run "$out/deep/runs/pf/case.toml" --restart --threads 1 --set simulation.end_time=1e-4 > /dev/null
 # A restart naming a case of another type is refused, naming both.
 if msg=$("$granula" run "$src/tests/cases/tiny_drop.toml" -o "$out/split" --restart 2>&1); then
   echo "a drying case restarted a DEM run"; exit 1; fi
