@@ -3,6 +3,7 @@
 #include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
 #include "app/sweep.hpp"
+#include "io/vtk.hpp"
 #include "io/vtu_reader.hpp"
 
 #include <fmt/format.h>
@@ -18,25 +19,12 @@ namespace granula {
 
 namespace {
 
-std::string attribute(const std::string& line, const std::string& name) {
-    const std::string key = name + "=\"";
-    const auto at = line.find(key);
-    if (at == std::string::npos) return {};
-    const auto end = line.find('"', at + key.size());
-    return end == std::string::npos ? std::string()
-                                    : line.substr(at + key.size(), end - at - key.size());
-}
-
 // The run's last particle snapshot: the last entry of particles.pvd (a file a stopped session
 // wrote after its last checkpoint may still lie in vtk/), else the last in vtk/; none if none.
 std::optional<std::filesystem::path> lastSnapshot(const std::filesystem::path& dir) {
     std::filesystem::path last;
-    {
-        std::ifstream in(dir / "particles.pvd");
-        std::string line;
-        while (std::getline(in, line))
-            if (const std::string file = attribute(line, "file"); !file.empty()) last = dir / file;
-    }
+    if (const auto e = readPvdEntries(dir / "particles.pvd"); !e.empty())
+        last = dir / e.back().second;
     if (!last.empty() && std::filesystem::exists(last)) return last;
     last.clear();
     if (std::filesystem::is_directory(dir / "vtk"))
@@ -53,16 +41,10 @@ std::optional<std::filesystem::path> lastSnapshot(const std::filesystem::path& d
 
 std::optional<double> snapshotTime(const std::filesystem::path& pvd,
                                    const std::filesystem::path& snapshot) {
-    std::ifstream in(pvd);
-    std::string line;
-    while (std::getline(in, line)) {
-        const std::string file = attribute(line, "file");
-        if (file.empty() || std::filesystem::path(file).filename() != snapshot.filename()) continue;
-        try {
-            return std::stod(attribute(line, "timestep"));
-        } catch (const std::exception&) {
-            return std::nullopt;
-        }
+    try {
+        for (const auto& [t, file] : readPvdEntries(pvd))
+            if (std::filesystem::path(file).filename() == snapshot.filename()) return t;
+    } catch (const std::exception&) { // a timestep that is not a number
     }
     return std::nullopt;
 }

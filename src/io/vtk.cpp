@@ -91,17 +91,23 @@ void writeGridVti(const std::filesystem::path& file, const Grid& g, const CellDa
     o << "</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
 }
 
-std::size_t PvdSeries::resume(double time) {
-    entries_.clear();
-    std::ifstream in(file_);
+std::vector<std::pair<double, std::string>> readPvdEntries(const std::filesystem::path& file) {
+    std::vector<std::pair<double, std::string>> entries;
+    std::ifstream in(file);
     std::string line;
     while (std::getline(in, line)) {
         const auto t = line.find("timestep=\""), f = line.find("file=\"");
         if (t == std::string::npos || f == std::string::npos) continue;
-        const double ts = std::stod(line.substr(t + 10));
-        const std::string name = line.substr(f + 6, line.find('"', f + 6) - f - 6);
-        if (ts <= time * (1 + 1e-8)) entries_.emplace_back(ts, name); // written to 9 digits
+        entries.emplace_back(std::stod(line.substr(t + 10)),
+                             line.substr(f + 6, line.find('"', f + 6) - f - 6));
     }
+    return entries;
+}
+
+std::size_t PvdSeries::resume(double time) {
+    entries_.clear();
+    for (const auto& [ts, name] : readPvdEntries(file_))
+        if (ts <= time * (1 + 1e-8)) entries_.emplace_back(ts, name); // written to 9 digits
     return entries_.size();
 }
 

@@ -39,6 +39,9 @@ class PvdSeries {
     std::vector<std::pair<double, std::string>> entries_;
 };
 
+// The (timestep, file) entries of a .pvd series as PvdSeries writes them; none if absent.
+std::vector<std::pair<double, std::string>> readPvdEntries(const std::filesystem::path& file);
+
 std::string base64(const void* data, std::size_t bytes);
 
 } // namespace granula
