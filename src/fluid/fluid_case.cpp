@@ -63,6 +63,11 @@ void declareFluidKeys(Schema& s) {
     s.real("solver.pressure_tolerance", "", "relative residual of the pressure solve")
         .range(1e-16, 1e-3)
         .defaultsTo(1e-10);
+    s.text("solver.pressure_solver",
+           "pfmg (hypre's PFMG-CG) or aggregation (granula's own multigrid CG, "
+           "docs/BENCHMARKS.md)")
+        .oneOf({"pfmg", "aggregation"})
+        .defaultsTo(std::string("pfmg"));
     s.real("solver.viscous_tolerance", "", "relative residual of the implicit viscous solves")
         .range(1e-16, 1e-2)
         .defaultsTo(1e-6);
@@ -140,6 +145,9 @@ FluidOptions readFluidOptions(const Case& c) {
     o.cfl = c.real("solver.cfl");
     o.capillaryFactor = c.real("solver.capillary_factor");
     o.pressureTolerance = c.real("solver.pressure_tolerance");
+    o.pressureSolver = c.text("solver.pressure_solver") == "aggregation"
+                           ? PressureSolver::Aggregation
+                           : PressureSolver::Pfmg;
     o.viscousTolerance = c.real("solver.viscous_tolerance");
     o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
     o.conservativeMomentum = c.boolean("solver.conservative_momentum");

@@ -54,7 +54,10 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
     kappa_.assign(N, 0.0);
     hasKappa_.assign(N, 0);
     force_.assign(N, Vec3());
-    pressureSolver_ = std::make_unique<StructSolver>(n[0], n[1], n[2], periodic_);
+    if (opt_.pressureSolver == PressureSolver::Aggregation)
+        aggregation_ = std::make_unique<MultigridCg>(n[0], n[1], n[2], periodic_);
+    else
+        pfmg_ = std::make_unique<StructSolver>(n[0], n[1], n[2], periodic_);
     if (props.liquidViscosity > 0 || props.gasViscosity > 0)
         for (int c = 0; c < 3; ++c) {
             int m[3] = {n[0], n[1], n[2]};
@@ -614,7 +617,8 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
     std::exception_ptr besideFailed;
     auto solvePressure = [&] {
         const auto t0 = std::chrono::steady_clock::now();
-        st = pressureSolver_->solve(system_, rhs_, p_, opt_.pressureTolerance);
+        st = aggregation_ ? aggregation_->solve(system_, rhs_, p_, opt_.pressureTolerance)
+                          : pfmg_->solve(system_, rhs_, p_, opt_.pressureTolerance);
         r.pressureSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };

@@ -28,6 +28,7 @@
 #include "fluid/curvature.hpp"
 #include "fluid/face_field.hpp"
 #include "fluid/jacobi_cg.hpp"
+#include "fluid/multigrid_cg.hpp"
 #include "fluid/plic.hpp"
 #include "fluid/struct_solver.hpp"
 #include "fluid/vof_advection.hpp"
@@ -49,12 +50,17 @@ struct FluidProperties {
     Vec3 gravity;                   // m/s²
 };
 
+enum class PressureSolver { Pfmg, Aggregation };
+
 struct FluidOptions {
     BoxBoundaries boundaries{BoundaryKind::NoSlip, BoundaryKind::NoSlip, BoundaryKind::NoSlip,
                              BoundaryKind::NoSlip, BoundaryKind::NoSlip, BoundaryKind::NoSlip};
     double cfl = 0.3;             // advective Courant number (≤ 0.5 keeps the VoF bounded)
     double capillaryFactor = 1.0; // fraction of √(ρ̄Δx³/(2πσ)) used
     double pressureTolerance = 1e-10;
+    // The pressure solve: hypre's PFMG-CG, or granula's aggregation-multigrid CG (MultigridCg,
+    // fewer operations per iteration for about as many iterations; docs/BENCHMARKS.md).
+    PressureSolver pressureSolver = PressureSolver::Pfmg;
     double viscousTolerance = 1e-6;
     // Remove the net force of the discrete surface tension (see project()).
     bool conserveSurfaceMomentum = true;
@@ -264,7 +270,8 @@ class FluidSolver {
     std::vector<double> dragK_;
     std::vector<Vec3> dragB_;
     VofAdvection vof_;
-    std::unique_ptr<StructSolver> pressureSolver_;
+    std::unique_ptr<StructSolver> pfmg_; // one of the two pressure solvers
+    std::unique_ptr<MultigridCg> aggregation_;
     std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;
     StencilSystem system_;
     std::vector<double> rhs_, x_;

@@ -1,0 +1,79 @@
+#pragma once
+// Conjugate gradients preconditioned by one V-cycle of aggregation multigrid, on a symmetric
+// positive definite 7-point StencilSystem: the pressure Poisson equation of MODEL.md §3, whose
+// face coefficients Δt/ρ jump by the density ratio (~1200) across the interface.
+//
+// Why not hypre's PFMG: PFMG coarsens one axis at a time (about three times as many levels as
+// full coarsening at 30³), and Debian's hypre runs it on one thread. Here each level merges
+// 2×2×2 cells; the coarse operator is the Galerkin product PᵀAP with piecewise-constant P,
+// which keeps seven points and follows the coefficient jumps exactly (no averaging of 1/ρ
+// across the interface). Constant interpolation leaves the smooth error's coarse correction
+// too small, so it is scaled by kCorrection (a fixed factor keeps the preconditioner
+// symmetric). Smoothing is red-black Gauss-Seidel, red then black before the coarse
+// correction and black then red after it, so that the V-cycle is symmetric, as CG needs.
+// The coarsest level (≤ 64 cells) is solved exactly by a dense Cholesky factorisation.
+//
+// The result does not depend on the thread count: a colour's cells never read each other
+// (where an odd periodic axis breaks the colouring, that level smooths serially, forwards
+// before the coarse correction and backwards after it), and dot products are summed plane by
+// plane in plane order.
+#include "fluid/struct_solver.hpp"
+
+#include <array>
+#include <vector>
+
+namespace granula {
+
+class MultigridCg {
+  public:
+    MultigridCg(int n0, int n1, int n2, std::array<bool, 3> periodic);
+    // Solve A x = b to ||b − A x|| <= tol ||b||; x holds the initial guess. A must be
+    // symmetric positive definite: only its diagonal and its couplings towards +x, +y, +z
+    // (off[1], off[3], off[5]) are read.
+    SolveStats solve(const StencilSystem& A, const std::vector<double>& b, std::vector<double>& x,
+                     double tol, int maxIterations = 200);
+    // z = M r, one V-cycle of the preconditioner for A (for tests: M is symmetric positive
+    // definite, as CG needs).
+    void precondition(const StencilSystem& A, const std::vector<double>& r, std::vector<double>& z);
+    std::size_t size() const { return levels_.front().cells(); }
+    int levels() const { return int(levels_.size()); }
+
+    // The coarse-grid correction's factor (see above); 1 is plain Galerkin multigrid.
+    static constexpr double kCorrection = 1.6;
+
+  private:
+    // The neighbour rows of row (j, k): offsets of their values, and the couplings to them
+    // (the zero row beyond a wall, where the row's own values are read in place of theirs).
+    struct Row {
+        std::size_t row, s, n, b, t; // this row, and its −y, +y, −z, +z neighbours
+        const double *cS, *cN, *cB, *cT;
+        std::size_t coarse; // the first cell of the coarse row it merges into
+    };
+    struct Level {
+        int n[3];
+        std::array<bool, 3> periodic;
+        bool oddPeriodic = false; // neighbours of one colour across the wrap: smoothed serially
+        std::vector<double> diag, invDiag;
+        std::array<std::vector<double>, 3> up; // coupling to the +x, +y, +z neighbour
+        std::vector<double> x, b;              // the V-cycle's unknowns and sources
+        std::vector<Row> rows;                 // j + n1 k
+        std::size_t cells() const { return std::size_t(n[0]) * n[1] * n[2]; }
+        std::size_t plane() const { return std::size_t(n[0]) * n[1]; }
+    };
+    void setUp(const StencilSystem& A);
+    void buildRows(std::size_t l);
+    void buildCoarse(const Level& fine, Level& coarse);
+    void factorCoarsest();
+    void vcycle(std::size_t l); // levels_[l].x ≈ A⁻¹ levels_[l].b
+    void smooth(Level& L, int colour, bool fromZero = false, bool reverse = false);
+    void restrictResidual(const Level& fine, Level& coarse);
+    double applyDot(const Level& L, const std::vector<double>& v, std::vector<double>& out);
+    double sumPlanes() const;
+
+    std::vector<Level> levels_;
+    std::vector<double> dense_; // the coarsest operator's Cholesky factor, row-major
+    std::vector<double> r_, p_, q_, partial_;
+    std::vector<double> zeroRow_;
+};
+
+} // namespace granula
