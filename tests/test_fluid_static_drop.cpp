@@ -39,6 +39,27 @@ TEST(FluidStaticDrop, ReducedValidationPasses) {
     EXPECT_TRUE(std::filesystem::exists(dir / "static_drop.csv"));
 }
 
+// The pressure solve by granula's own multigrid CG (solver.pressure_solver = "aggregation")
+// holds the same drop as hypre's PFMG-CG: both solve to 10⁻¹⁰, and the Laplace jumps agree to
+// 10⁻¹² (tolerance 10⁻⁹), the parasitic currents' Ca to 2·10⁻⁷ (tolerance 10⁻⁵).
+TEST(FluidStaticDrop, BothPressureSolversHoldTheSameDrop) {
+    StaticDropConfig c;
+    c.cells = 20;
+    c.fluid.surfaceTension = 0.0707;
+    c.fluid.liquidViscosity = 0.1;
+    c.endTime = 2 * 0.1 * c.radius / 0.0707; // two visco-capillary times
+    c.samples = 10;
+    const StaticDropResult pfmg = runStaticDrop(c);
+    c.pressureSolver = PressureSolver::Aggregation;
+    const StaticDropResult aggregation = runStaticDrop(c);
+    EXPECT_NEAR(aggregation.laplaceMeasured / aggregation.laplaceExact, 1.0, 0.03);
+    EXPECT_NEAR(aggregation.laplaceMeasured / pfmg.laplaceMeasured, 1.0, 1e-9);
+    EXPECT_LT(aggregation.volumeDrift, 1e-10);
+    ASSERT_EQ(aggregation.capillaryNumber.size(), pfmg.capillaryNumber.size());
+    for (std::size_t i = 0; i < pfmg.capillaryNumber.size(); ++i)
+        EXPECT_NEAR(aggregation.capillaryNumber[i] / pfmg.capillaryNumber[i], 1.0, 1e-5) << i;
+}
+
 TEST(FluidCurvature, HeightFunctionsOnASphere) {
     // κ = 2/R in every interface cell of a sphere of 8 cells radius: within 3 %, 1 % on average.
     Grid g;

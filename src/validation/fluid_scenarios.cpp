@@ -31,6 +31,7 @@ StaticDropResult runStaticDrop(const StaticDropConfig& c) {
     g.dx = c.box / c.cells;
     g.origin = {0, 0, 0};
     FluidOptions opt;
+    opt.pressureSolver = c.pressureSolver;
     FluidSolver s(g, c.fluid, opt);
     const Vec3 centre(0.5 * c.box, 0.5 * c.box, 0.5 * c.box);
     s.setSphere(centre, c.radius);

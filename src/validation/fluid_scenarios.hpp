@@ -17,6 +17,7 @@ struct StaticDropConfig {
     FluidProperties fluid;
     double endTime = 2e-3; // s
     int samples = 100;     // rows of the Ca(t) history
+    PressureSolver pressureSolver = PressureSolver::Pfmg;
 };
 
 struct StaticDropResult {
