@@ -51,8 +51,8 @@ Problem makeProblem(int n0, int n1, int n2, std::array<bool, 3> periodic, unsign
                     int J[3] = {i, j, k};
                     if (I[d] + 1 < p.n[d])
                         J[d] = I[d] + 1;
-                    else if (periodic[d] && p.n[d] > 1)
-                        J[d] = 0;
+                    else if (periodic[d])
+                        J[d] = 0; // on a one-cell axis: the cell itself, from both sides
                     else
                         continue;
                     const double rho = 0.5 * (density(i, j, k) + density(J[0], J[1], J[2]));
@@ -122,6 +122,8 @@ TEST(MultigridCg, SolvesTheDropsPressureEquationOnWalledAndPeriodicAxes) {
 
 TEST(MultigridCg, OneAndTwoCellAxesAndAGridThatIsItsOwnCoarsestLevel) {
     for (const Problem& p : {makeProblem(1, 16, 10, {false, true, false}, 4),
+                             makeProblem(1, 16, 12, {true, false, false}, 14),
+                             makeProblem(16, 1, 16, {false, true, false}, 15),
                              makeProblem(2, 12, 9, {true, false, false}, 5),
                              makeProblem(2, 3, 20, {false, false, true}, 6),
                              makeProblem(4, 4, 4, {false, false, false}, 7)}) {

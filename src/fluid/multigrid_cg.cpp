@@ -336,10 +336,16 @@ void MultigridCg::setUp(const StencilSystem& A) {
             for (int i = 0; i < F.n[0]; ++i) {
                 const int I[3] = {i, j, k};
                 const std::size_t c = i + std::size_t(F.n[0]) * (j + std::size_t(F.n[1]) * k);
-                F.diag[c] = A.diag[c];
-                F.invDiag[c] = A.diag[c] > 0 ? 1.0 / A.diag[c] : 0.0;
-                for (int a = 0; a < 3; ++a)
-                    F.up[a][c] = I[a] + 1 < F.n[a] || F.periodic[a] ? A.off[2 * a + 1][c] : 0.0;
+                double d = A.diag[c];
+                for (int a = 0; a < 3; ++a) {
+                    double u = I[a] + 1 < F.n[a] || F.periodic[a] ? A.off[2 * a + 1][c] : 0.0;
+                    // A periodic axis of one cell couples the cell to itself, from both sides:
+                    // part of its diagonal (as buildCoarse folds couplings within an aggregate).
+                    if (F.n[a] == 1 && F.periodic[a]) d -= 2.0 * u, u = 0.0;
+                    F.up[a][c] = u;
+                }
+                F.diag[c] = d;
+                F.invDiag[c] = d > 0 ? 1.0 / d : 0.0;
             }
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) buildCoarse(levels_[l], levels_[l + 1]);
     factorCoarsest();

@@ -27,7 +27,10 @@ namespace granula {
 class MultigridCg {
   public:
     MultigridCg(int n0, int n1, int n2, std::array<bool, 3> periodic);
-    // Solve A x = b to ||b − A x|| <= tol ||b||; x holds the initial guess. A must be
+    MultigridCg(const MultigridCg&) = delete; // its rows point into its own arrays
+    MultigridCg& operator=(const MultigridCg&) = delete;
+    // Solve A x = b until the residual that CG carries (b − A x, updated each iteration)
+    // has ||r|| <= tol ||b||; x holds the initial guess. A must be
     // symmetric positive definite: only its diagonal and its couplings towards +x, +y, +z
     // (off[1], off[3], off[5]) are read.
     SolveStats solve(const StencilSystem& A, const std::vector<double>& b, std::vector<double>& x,
