@@ -41,9 +41,9 @@ struct Outcome {
     bool inside;
 };
 
-Outcome dryTinyDrop(int threads) {
+Outcome dryTinyDrop(int threads, const std::string& text = tinyDrop()) {
     omp_set_num_threads(threads);
-    DryingSetup setup = buildFromText(tinyDrop());
+    DryingSetup setup = buildFromText(text);
     DryingRun& run = *setup.run;
     Outcome o{};
     double scale = 0;
@@ -85,6 +85,19 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
     const Outcome b = dryTinyDrop(2);
     EXPECT_NEAR(b.time, a.time, 0.02 * a.time);
     EXPECT_NEAR(b.packing, a.packing, 0.05 * a.packing);
+}
+
+// The pressure solved by granula's own multigrid CG instead of hypre's PFMG-CG: the same
+// balance at every step, and the same drying within what separates two thread counts.
+TEST(Drying, TinyDropDriesAlikeWithEitherPressureSolver) {
+    const Outcome pfmg = dryTinyDrop(1);
+    const Outcome aggregation =
+        dryTinyDrop(1, tinyDrop() + "\n[solver]\npressure_solver = \"aggregation\"\n");
+    EXPECT_LT(aggregation.liquidLeft, 1e-3);
+    EXPECT_TRUE(aggregation.inside);
+    EXPECT_LT(aggregation.worstMomentumError, 1e-12);
+    EXPECT_NEAR(aggregation.time, pfmg.time, 0.02 * pfmg.time);
+    EXPECT_NEAR(aggregation.packing, pfmg.packing, 0.05 * pfmg.packing);
 }
 
 // Without drag the DEM sub-steps run beside the pressure solve, on the second thread: they
