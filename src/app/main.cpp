@@ -153,7 +153,21 @@ int main(int argc, char** argv) {
             Schema storedSchema, resumedSchema, namedSchema;
             const Case was = readCaseFile(file, {}, storedSchema).second;
             const auto [type, resumed] = readCaseFile(file, overrides, resumedSchema);
-            for (const auto& k : changedKeys(was, resumed)) fmt::print("restart changes {}\n", k);
+            const auto changes = changedKeys(was, resumed);
+            for (const auto& k : changes) fmt::print("restart changes {}\n", k);
+            // The run's case.toml says what the run goes on with, so that a later restart (a
+            // sweep resumed without this call's --set) keeps the change. Its first line still
+            // names the case the run started from.
+            if (!changes.empty()) {
+                std::string header;
+                std::getline(std::ifstream(file) >> std::ws, header);
+                if (header.rfind("# resolved from", 0) != 0)
+                    header = "# resolved from " + file.string();
+                std::string list;
+                for (const auto& k : changes) list += (list.empty() ? "" : "; ") + k;
+                std::ofstream(file) << header << "\n# restarted with changes: " << list << "\n"
+                                    << resumed.toToml();
+            }
             if (!std::filesystem::exists(caseFile)) {
                 fmt::print("note: {} is gone; the restart keeps the run's case.toml\n", caseFile);
             } else if (!std::filesystem::equivalent(caseFile, file)) {

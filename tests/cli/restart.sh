@@ -13,13 +13,19 @@ test -f "$out/split/checkpoint.bin"
 cp "$out/split/granule.json" "$out/first_granule.json"
 "$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/log.txt"
 grep -q "restarted from" "$out/log.txt"
+# The run's case.toml now says what the run went on with (a later restart without the --set
+# keeps it), and still names the case it started from.
+head -1 "$out/split/case.toml" | grep -q "^# resolved from $out/c.toml$"
+grep -q "^# restarted with changes: simulation.end_time: 5e-05 -> 0.0001$" "$out/split/case.toml"
+grep -Eq "^end_time = 0.0001( |$)" "$out/split/case.toml"
 # The granule's wall time is the whole run's: the restart adds to the first part's.
 wall() { grep -o '"wall_time": [0-9.e+-]*' "$1" | cut -d' ' -f2; }
 awk -v a="$(wall "$out/first_granule.json")" -v b="$(wall "$out/split/granule.json")" 'BEGIN { exit !(b > a) }'
 grep -q "since the restart" "$out/log.txt"
 # A restart with nothing left to do adds (almost) nothing to it, and loses nothing of it.
 cp "$out/split/granule.json" "$out/second_granule.json"
-"$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > /dev/null
+"$granula" run "$out/split/case.toml" --restart --threads 2 > "$out/log2.txt"
+if grep -q "restart changes" "$out/log2.txt"; then exit 1; fi
 awk -v a="$(wall "$out/second_granule.json")" -v b="$(wall "$out/split/granule.json")" 'BEGIN { exit !(b >= a) }'
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/split/history.csv")
 # The split run has one snapshot more (at its first end); the last ones are identical.
