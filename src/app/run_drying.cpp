@@ -340,9 +340,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         writeGridVti(o.outputDir / "last_good.vti", g, good);
         throw SimulationError(fmt::format(
             "blow-up at fluid step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) in "
-            "{}/last_good.vtu and .vti, the failed step in blow_up.vtu and .vti; try a smaller "
-            "solver.capillary_factor or dem.time_step",
-            fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string()));
+            "{}/last_good.vtu and .vti, the failed step in blow_up.vtu and .vti; go on from the "
+            "last checkpoint with a smaller step: granula run {}/case.toml --restart --set "
+            "solver.cfl=0.2 (or a smaller solver.capillary_factor, or dem.time_step for the "
+            "particles)",
+            fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string(),
+            o.outputDir.string()));
     };
 
     if (!o.restart) {

@@ -50,6 +50,8 @@ set -e
 test "$rc" -eq 3 || { echo "blow-up rc $rc"; cat "$out/boom.err"; exit 1; }
 grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face .*cells* (.*) at (.*) m, alpha = " "$out/boom.err" ||
   { echo "blow-up message lacks the place:"; cat "$out/boom.err"; exit 1; }
+grep -q "granula run $out/boom/case.toml --restart --set solver.cfl=0.2" "$out/boom.err" ||
+  { echo "blow-up message lacks the way on:"; cat "$out/boom.err"; exit 1; }
 test -s "$out/boom/last_good.vtu" && test -s "$out/boom/last_good.vti"
 test -s "$out/boom/blow_up.vtu" && test -s "$out/boom/blow_up.vti"
 # The last good state is one state: its fluid file holds alpha and its curvature only (the
