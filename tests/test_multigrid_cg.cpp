@@ -6,6 +6,7 @@
 #include "fluid/face_field.hpp"
 #include "fluid/multigrid_cg.hpp"
 #include "fluid/struct_solver.hpp"
+#include "stencil_product.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -71,23 +72,7 @@ Problem makeProblem(int n0, int n1, int n2, std::array<bool, 3> periodic, unsign
     if (mass == 0.0) p.A.diag[0] += betaMax;
     p.xTrue.resize(N);
     for (double& v : p.xTrue) v = value(rng);
-    p.b.assign(N, 0.0);
-    for (int k = 0; k < n2; ++k)
-        for (int j = 0; j < n1; ++j)
-            for (int i = 0; i < n0; ++i) {
-                const std::size_t c = idx(i, j, k);
-                double s = p.A.diag[c] * p.xTrue[c];
-                const int I[3] = {i, j, k};
-                for (int d = 0; d < 3; ++d)
-                    for (int side = 0; side < 2; ++side) {
-                        const double a = p.A.off[2 * d + side][c];
-                        if (a == 0) continue;
-                        int J[3] = {i, j, k};
-                        J[d] = (I[d] + (side ? 1 : -1) + p.n[d]) % p.n[d];
-                        s -= a * p.xTrue[idx(J[0], J[1], J[2])];
-                    }
-                p.b[c] = s;
-            }
+    p.b = stencilProduct(p.A, p.n, p.xTrue);
     return p;
 }
 

@@ -39,7 +39,6 @@ class MultigridCg {
     // definite, as CG needs).
     void precondition(const StencilSystem& A, const std::vector<double>& r, std::vector<double>& z);
     std::size_t size() const { return levels_.front().cells(); }
-    int levels() const { return int(levels_.size()); }
 
     // The coarse-grid correction's factor (see above); 1 is plain Galerkin multigrid.
     static constexpr double kCorrection = 1.6;
