@@ -34,6 +34,7 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
                          m.centreOfMass.y, m.centreOfMass.z);
         if (facts.liquidLeft) j << fmt::format("  \"liquid_left\": {:.6g},\n", *facts.liquidLeft);
         if (facts.dry) j << fmt::format("  \"dry\": {},\n", *facts.dry ? 1 : 0);
+        if (facts.stalled) j << fmt::format("  \"stalled\": {},\n", *facts.stalled ? 1 : 0);
         if (facts.box && m.granule) {
             const BoxClearance b = boxClearance(m, facts.box->first, facts.box->second);
             const bool touches = b.gap < kTouchingGapOverRadius * rMean;

@@ -16,6 +16,7 @@ struct RunFacts {
     std::optional<double> liquidLeft;         // fraction of the initial liquid volume
     std::optional<bool> dry;                  // a drying run: did it end dry (or at its end time)?
     std::optional<std::pair<Vec3, Vec3>> box; // the box's corners, where known
+    std::optional<bool> stalled; // a drying run with the check on: did it end as stalled?
 };
 
 // A granule within a tenth of a particle radius of a side of its box has met it: its shape may

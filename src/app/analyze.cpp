@@ -135,6 +135,7 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
             if (const auto d = number("dry")) facts.dry = *d != 0.0;
         if (facts.simulatedTime == 0)
             if (const auto t = number("simulated_time")) facts.simulatedTime = *t;
+        if (const auto st = number("stalled")) facts.stalled = *st != 0.0;
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -1,10 +1,12 @@
 // `simulation.type = "drying"`: the coupled drying of one drop of suspension (MODEL.md §4),
 // ending when the drop is dry; then its granule is measured (MODEL.md §5).
 #include "analysis/granule_report.hpp"
+#include "app/analyze.hpp"
 #include "app/case_types.hpp"
 #include "app/interrupt.hpp"
 #include "coupling/coupling_case.hpp"
 #include "coupling/drying_case.hpp"
+#include "coupling/drying_stall.hpp"
 #include "evaporation/vapour.hpp"
 #include "fluid/blow_up_place.hpp"
 #include "fluid/fluid_case.hpp"
@@ -96,6 +98,19 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const double outEvery = c.real("output.interval");
     const double histEvery = c.real("output.history_interval");
     const bool vtk = c.boolean("output.vtk");
+    // Stalled drying is judged over windows of the d²-law's drying time (none without it).
+    DryingStallLimits stallLimits;
+    {
+        const EvaporationParams e = readEvaporation(c);
+        const double speedup = c.real("evaporation.speedup");
+        if (c.boolean("evaporation.enabled") && e.d2Slope() < 0) {
+            const double r0 = b.fluid.dropRadius;
+            stallLimits.window = c.real("drying.stall_window") * r0 * r0 / (-e.d2Slope() * speedup);
+        }
+        stallLimits.liquidLoss = c.real("drying.stall_liquid_loss");
+        stallLimits.shrinkage = c.real("drying.stall_shrinkage");
+    }
+    DryingStall stall(stallLimits);
 
     ParticleSnapshots snaps(o.outputDir);
     PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
@@ -160,6 +175,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         nextOut = r.value<double>("run.next_output");
         nextHist = r.value<double>("run.next_history");
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
+        if (stall.enabled()) {
+            const double t = fluid.time();
+            if (!r.has("run.stall") || !stall.restore(r.read<double>("run.stall"))) {
+                // An earlier version's checkpoint, or the check was off: the window that holds
+                // the restart starts where the history says the run was at its start.
+                const double t0 = stall.windowStart(t);
+                const auto liquid = historyValueAt(o.outputDir / "history.csv", "liquid_left", t0);
+                const auto dist = historyValueAt(o.outputDir / "history.csv", "mean_distance", t0);
+                stall.restoreAt(t, liquid ? *liquid : run.liquidLeft(),
+                                dist ? *dist : run.meanDistanceToCentre());
+            }
+        }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
         fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
@@ -231,6 +258,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
         w.value("run.wall_seconds", wallSoFar());
+        if (stall.enabled()) w.write("run.stall", stall.state());
         if (budget) w.write("budget.momentum", budgetTerms());
         w.commit();
     };
@@ -352,6 +380,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         dem.recordNextForces();
         dem.computeForces();
         record(true);
+        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.meanDistanceToCentre());
     }
     installStopHandler();
     Progress progress(endTime);
@@ -361,7 +390,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const long demStepsBefore = dem.steps();
     auto dry = [&] { return run.liquidLeft() < endLiquid; };
     double lastLoss = 0.0; // liquid fraction the last step evaporated
-    while (fluid.time() < endTime * (1 - 1e-12) && !dry()) {
+    while (fluid.time() < endTime * (1 - 1e-12) && !dry() && !stall.stalled()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
         const double stable = fluid.stableTimeStep(); // a pass over the grid: once
@@ -384,7 +413,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             blowUp(e.what());
         }
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
-        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry();
+        // On the history's rows: a step that ends the run so records its own forces' diagnostics.
+        if (hist && stall.due(fluid.time()))
+            stall.check(fluid.time(), run.liquidLeft(), run.meanDistanceToCentre());
+        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
         if (hist || out) {
@@ -417,10 +449,25 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     progress.finish();
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
+    if (stall.stalled() && !dry())
+        fmt::print(
+            "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
+            "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
+            "the particles' mean distance to their centre moved by {:.2g} of itself "
+            "(below drying.stall_shrinkage = {:g}). The paper's evaporation removes liquid "
+            "only where its surface is convex (MODEL.md eq. 12): liquid left as a concave "
+            "film in the particle network does not dry. The granule is measured as it stands; "
+            "granula run {}/case.toml --restart --set drying.stall_window=0 goes on to the end "
+            "time.\n",
+            stall.limits().window, 100 * run.liquidLeft(), stall.lossFraction(),
+            stall.limits().liquidLoss, stall.shrinkageFraction(), stall.limits().shrinkage,
+            o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
-               dry() ? "dry" : "end time reached", fluid.time(), fluid.steps(), dem.steps(),
-               formatDuration(wall),
+               dry()             ? "dry"
+               : stall.stalled() ? "stalled"
+                                 : "end time reached",
+               fluid.time(), fluid.steps(), dem.steps(), formatDuration(wall),
                o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
                          : std::string(),
                double(dem.steps() - demStepsBefore) * double(n) / session);
@@ -438,9 +485,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                    tm.viscousSolves, double(tm.viscousIterations) / tm.steps, tm.pressureSolve,
                    double(tm.pressureIterations) / tm.steps,
                    run.demBesidePressure() ? " beside the DEM sub-steps" : "");
-    const auto gm =
-        writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                           RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c)});
+    const auto gm = writeGranuleReport(
+        o.outputDir, dem.particles().position, dem.particles().radius,
+        RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
+                 stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

@@ -130,6 +130,19 @@ std::string slurmScript(const Study& st, const std::filesystem::path& dir,
     return s.str();
 }
 
+namespace {
+bool flag(const std::map<std::string, std::string>& r, const char* key, const char* value) {
+    const auto it = r.find(key);
+    return it != r.end() && it->second == value;
+}
+bool stalled(const std::map<std::string, std::string>& r) {
+    return flag(r, "stalled", "1");
+}
+bool notDryYet(const std::map<std::string, std::string>& r) {
+    return flag(r, "dry", "0") && !stalled(r);
+}
+} // namespace
+
 int collectStudy(const Study& st, const std::filesystem::path& dir) {
     std::vector<std::map<std::string, std::string>> results(st.runs.size());
     std::set<std::string> figures;
@@ -148,13 +161,13 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         for (const auto& f : figures) csv << "," << f;
         csv << "\n";
         for (std::size_t i = 0; i < st.runs.size(); ++i) {
-            // A drying run that reached its end time before it was dry is not a granule yet.
-            const auto dryIt = results[i].find("dry");
-            const bool notDry = dryIt != results[i].end() && dryIt->second == "0";
+            // A drying run that reached its end time before it was dry is not a granule yet;
+            // one that stalled is, with the liquid it could not dry (coupling/drying_stall.hpp).
             csv << st.runs[i].name << ","
-                << (results[i].empty() ? "missing"
-                    : notDry           ? "not dry"
-                                       : "done");
+                << (results[i].empty()      ? "missing"
+                    : stalled(results[i])   ? "stalled"
+                    : notDryYet(results[i]) ? "not dry"
+                                            : "done");
             for (const auto& k : st.keys) {
                 std::string v;
                 for (const auto& [rk, rv] : st.runs[i].values)
@@ -189,13 +202,21 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
             const double f = lastProgressFraction(log);
             return f > 0 ? fmt::format("unfinished ({:.0f} %)", 100 * f) : "unfinished";
         }
-        const auto dryIt = r.find("dry"), touch = r.find("touches_box");
-        std::string s = dryIt != r.end() && dryIt->second == "0" ? "not dry" : "done";
+        const auto touch = r.find("touches_box");
+        std::string s = notDryYet(r) ? "not dry" : "done";
+        if (stalled(r)) {
+            s = "stalled";
+            if (const auto left = r.find("liquid_left"); left != r.end()) try {
+                    s += fmt::format(" with {:.2g} % of its liquid left",
+                                     100 * std::stod(left->second));
+                } catch (const std::exception&) {
+                }
+        }
         if (touch != r.end() && touch->second == "1") s += ", touches the box";
         return s;
     };
     for (const auto& r : results)
-        if (const auto d = r.find("dry"); d != r.end() && d->second == "0") ++notDry;
+        if (notDryYet(r)) ++notDry;
     std::ofstream md(dir / "REPORT.md");
     md << "# " << st.title << "\n\n"
        << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}.\n\n", st.file.string(),

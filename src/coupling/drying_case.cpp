@@ -11,6 +11,24 @@ void declareDryingKeys(Schema& s) {
     s.real("drying.end_liquid_fraction", "", "the drop is dry below this fraction of its liquid")
         .range(0.0, 1.0, true, true)
         .defaultsTo(1e-3);
+    // A stalled drying (coupling/drying_stall.hpp): compared over windows of simulated time.
+    s.real("drying.stall_window", "",
+           "the run ends as stalled when, over a window of this fraction of the d2-law drying "
+           "time, the liquid left fell by less than drying.stall_liquid_loss of itself and the "
+           "particles' mean distance to their centre moved by less than drying.stall_shrinkage "
+           "of itself (0: run on to the end time)")
+        .range(0.0, 10.0)
+        .defaultsTo(0.2);
+    s.real("drying.stall_liquid_loss", "",
+           "a window that dries less than this fraction of the liquid left may be stalled "
+           "(the d2-law dries at least 0.28 of it in a window of 0.2 of its drying time)")
+        .range(0.0, 1.0, true, false)
+        .defaultsTo(0.1);
+    s.real("drying.stall_shrinkage", "",
+           "a window in which the particles' mean distance to their centre moves by less than "
+           "this fraction of itself may be stalled")
+        .range(0.0, 1.0, true, false)
+        .defaultsTo(1e-4);
     s.text("coupling.reaction_weights",
            "how the particles' reaction is spread on the grid: liquid (the interpolation "
            "weights times alpha: onto the liquid the particle pulls on) or trilinear (MODEL.md "

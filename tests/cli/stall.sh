@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# A drying that stalls ends as stalled, with its granule measured; the check's windows go on
+# across a restart, from a checkpoint that kept them or from the run's history; a sweep reports
+# such a run as stalled. The tiny drop does not stall by the default limits: its windows of 0.1
+# of the drying time lose 15-77 % of the liquid left. Looser limits make it stall: with a
+# shrinkage of 0.002 the particles' mean distance moves by 0.4 % to 4 % a window until t = 1.6
+# ms, by 0.04 % in the window that ends there.
+set -euo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+c="$src/tests/cases/tiny_drop.toml"
+loose=(--set drying.stall_window=0.1 --set drying.stall_liquid_loss=1 --set drying.stall_shrinkage=0.002)
+"$granula" run "$c" -o "$out/straight" --threads 2 "${loose[@]}" > "$out/log.txt"
+grep -q "^drying stalled: over the last 0.0001996 s the liquid left" "$out/log.txt" ||
+  { cat "$out/log.txt"; exit 1; }
+grep -q "^stalled at t = 1.6000e-03 s" "$out/log.txt"
+grep -q "granula run $out/straight/case.toml --restart --set drying.stall_window=0 goes on" "$out/log.txt"
+grep -q '"dry": 0' "$out/straight/granule.json"
+grep -q '"stalled": 1' "$out/straight/granule.json"
+# The run ended on a history row, and wrote its last snapshot there.
+tail -1 "$out/straight/history.csv" | grep -q "^0.0016,"
+grep -q 'timestep="0.0016"' "$out/straight/particles.pvd"
+# analyze measures the last snapshot again and keeps what the run recorded.
+"$granula" analyze "$out/straight" > /dev/null
+grep -q '"stalled": 1' "$out/straight/granule.json"
+# By the default limits the same drop dries: not stalled.
+"$granula" run "$c" -o "$out/dry" --threads 2 > /dev/null
+grep -q '"dry": 1' "$out/dry/granule.json"
+grep -q '"stalled": 0' "$out/dry/granule.json"
+
+# Stopped between two checks and restarted: the same end, to the bit. (At 5e-4 the end time
+# is where the straight run's history lands, five sums of 1e-4: a run's last step ends on its
+# end time, and 7e-4 is an ulp off seven sums.)
+"$granula" run "$c" -o "$out/split" --threads 2 "${loose[@]}" --set simulation.end_time=5e-4 > /dev/null
+grep -q '"stalled": 0' "$out/split/granule.json"
+"$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=0.02 > "$out/rlog.txt"
+grep -q "^stalled at t = 1.6000e-03 s" "$out/rlog.txt"
+diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/split/history.csv")
+# A checkpoint without the check's state (written with it off): the restart takes the window's
+# start from the history, and the run stalls where the straight one did.
+"$granula" run "$c" -o "$out/old" --threads 2 --set drying.stall_window=0 --set simulation.end_time=5e-4 > /dev/null
+if grep -q '"stalled"' "$out/old/granule.json"; then echo "stalled written with the check off"; exit 1; fi
+"$granula" run "$out/old/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/olog.txt"
+grep -q "^stalled at t = 1.6000e-03 s" "$out/olog.txt"
+diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/old/history.csv")
+# A stalled run restarted as it is ends at once; with the check off it dries.
+rows=$(wc -l < "$out/straight/history.csv")
+"$granula" run "$out/straight/case.toml" --restart --threads 2 > "$out/again.txt"
+grep -q "^stalled at t = 1.6000e-03 s" "$out/again.txt"
+test "$(wc -l < "$out/straight/history.csv")" -eq "$rows"
+"$granula" run "$out/straight/case.toml" --restart --threads 2 --set drying.stall_window=0 > "$out/on.txt"
+grep -q "^dry at t = " "$out/on.txt"
+grep -q '"dry": 1' "$out/straight/granule.json"
+if grep -q '"stalled"' "$out/straight/granule.json"; then echo "stalled written with the check off"; exit 1; fi
+
+# A sweep reports the stalled run as one, with the liquid it left, and as a granule.
+cp "$c" "$out/tiny.toml"
+cat > "$out/study.toml" <<'TOML'
+[study]
+base = "tiny.toml"
+[axes]
+"drying.stall_liquid_loss" = [0.1, 1.0]
+[fixed]
+"drying.stall_window" = 0.1
+"drying.stall_shrinkage" = 0.002
+TOML
+"$granula" sweep "$out/study.toml" -o "$out/s" -j 2 --threads 1 > "$out/slog.txt"
+grep -q "^stall_liquid_loss-1.0,stalled," "$out/s/results.csv" || { cat "$out/s/results.csv"; exit 1; }
+grep -q "^stall_liquid_loss-0.1,done," "$out/s/results.csv"
+grep -q "| stalled with 9.7 % of its liquid left |" "$out/s/REPORT.md" || { cat "$out/s/REPORT.md"; exit 1; }
+if grep -q "not dry" "$out/s/REPORT.md"; then echo "a stalled run reported as not dry"; exit 1; fi
+# Out of range: named, with the range.
+if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_liquid_loss=0 2>&1); then
+  echo "stall_liquid_loss = 0 accepted"; exit 1; fi
+grep -q "drying.stall_liquid_loss" <<<"$msg" || { echo "message: $msg"; exit 1; }
+echo "stall ok"

@@ -1,0 +1,136 @@
+// The stalled-drying check (coupling/drying_stall.hpp) on drying curves with known answers: a
+// drop that follows the d²-law never stalls, whatever its particles do; a tail that loses a
+// few per cent a window, with the particles at rest, stalls at the end of its second window;
+// particles that still move keep it going; the windows end at the same times after a restart.
+#include "coupling/drying_stall.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace granula;
+
+namespace {
+constexpr double kDryingTime = 0.6; // s, the d²-law's
+constexpr double kHistory = 1e-3;   // s between the checks' chances (history rows)
+constexpr double kEndLiquid = 1e-3; // dry below this
+const DryingStallLimits kDefault{0.2 * kDryingTime, 0.1, 1e-4};
+
+// The liquid left of the d²-law: V/V0 = (1 - t/td)^(3/2).
+double d2Law(double t) {
+    return std::pow(std::max(0.0, 1.0 - t / kDryingTime), 1.5);
+}
+
+struct Outcome {
+    bool stalled = false;
+    double time = 0; // when it stalled, or dried
+};
+
+// Runs the check on the rows of a history from t = 0 to dryness or 2 s.
+Outcome run(DryingStall s, const std::function<double(double)>& liquid,
+            const std::function<double(double)>& distance) {
+    s.check(0.0, liquid(0.0), distance(0.0));
+    for (long k = 1; k <= 2000; ++k) {
+        const double t = double(k) * kHistory;
+        if (liquid(t) < kEndLiquid) return {false, t};
+        if (s.due(t) && s.check(t, liquid(t), distance(t))) return {true, t};
+    }
+    return {false, 2.0};
+}
+} // namespace
+
+TEST(DryingStall, TheD2LawNeverStallsEvenWithParticlesAtRest) {
+    // The d²-law loses at least 1 - 0.8^1.5 = 28 % of what is left in a window of 0.2 td, far
+    // from the 10 % that a stall needs, even where the particles do not move at all.
+    const Outcome o = run(DryingStall(kDefault), d2Law, [](double) { return 2e-4; });
+    EXPECT_FALSE(o.stalled);
+    EXPECT_NEAR(o.time, kDryingTime * (1 - std::pow(kEndLiquid, 2.0 / 3.0)), 2 * kHistory);
+}
+
+TEST(DryingStall, ATailOfAFewPerCentAWindowStallsAtItsSecondWindow) {
+    // The d²-law to 3 % left at t1, then an exponential tail losing 0.7 of itself a second
+    // (the paper's study at 3 sigma0: 8 % a window), particles at rest from t1 on.
+    const double t1 = kDryingTime * (1 - std::pow(0.03, 2.0 / 3.0));
+    auto liquid = [&](double t) { return t < t1 ? d2Law(t) : 0.03 * std::exp(-0.7 * (t - t1)); };
+    auto distance = [&](double t) { return 2e-4 * (1 + 0.1 * std::max(0.0, t1 - t)); };
+    const Outcome o = run(DryingStall(kDefault), liquid, distance);
+    ASSERT_TRUE(o.stalled);
+    // The first window wholly in the tail is the one that ends the run.
+    const double w = kDefault.window;
+    const double firstWholeWindowEnd = (std::floor(t1 / w) + 2) * w;
+    EXPECT_NEAR(o.time, firstWholeWindowEnd, kHistory + 1e-12);
+    // The check at the start only takes the first window's reference.
+    DryingStall first(kDefault);
+    EXPECT_FALSE(first.check(0.0, 0.03, 2e-4));
+    EXPECT_FALSE(first.due(0.5 * kDefault.window));
+}
+
+TEST(DryingStall, ParticlesThatStillMoveKeepItGoing) {
+    const double t1 = kDryingTime * (1 - std::pow(0.03, 2.0 / 3.0));
+    auto liquid = [&](double t) { return t < t1 ? d2Law(t) : 0.03 * std::exp(-0.7 * (t - t1)); };
+    // The mean distance still shrinks by 0.1 % a window, ten times the limit.
+    auto distance = [&](double t) { return 2e-4 * (1 - 0.001 * t / kDefault.window); };
+    EXPECT_FALSE(run(DryingStall(kDefault), liquid, distance).stalled);
+    // The same tail with the limit above that motion stalls.
+    DryingStallLimits loose = kDefault;
+    loose.shrinkage = 2e-3;
+    EXPECT_TRUE(run(DryingStall(loose), liquid, distance).stalled);
+}
+
+TEST(DryingStall, OffWithAWindowOfZero) {
+    const DryingStall s(DryingStallLimits{0.0, 0.1, 1e-4});
+    EXPECT_FALSE(s.enabled());
+    EXPECT_FALSE(s.due(1.0));
+    EXPECT_FALSE(run(
+                     s, [](double) { return 0.5; }, [](double) { return 2e-4; })
+                     .stalled);
+}
+
+TEST(DryingStall, TheNumbersOfTheStalledWindowAreKept) {
+    DryingStall s(kDefault);
+    s.check(0.0, 0.05, 2e-4);
+    ASSERT_TRUE(s.due(kDefault.window));
+    EXPECT_TRUE(s.check(kDefault.window, 0.048, 2e-4 * (1 + 5e-5)));
+    EXPECT_NEAR(s.lossFraction(), 0.04, 1e-12);
+    EXPECT_NEAR(s.shrinkageFraction(), 5e-5, 1e-12);
+}
+
+TEST(DryingStall, ARestartChecksAtTheSameTimesWithTheSameReference) {
+    const DryingStallLimits l{0.1237, 0.1, 1e-4};
+    // A run from the start, checked at every history row.
+    DryingStall straight(l);
+    straight.check(0.0, 1.0, 2e-4);
+    std::vector<double> checks;
+    DryingStall atMid(l);
+    for (long k = 1; k <= 1000; ++k) {
+        const double t = double(k) * kHistory;
+        if (k == 400) atMid.restore(straight.state());
+        if (straight.due(t)) checks.push_back(t), straight.check(t, 1.0 - t, 2e-4);
+    }
+    // Restored from the state at 0.4 s: the same checks after it.
+    std::vector<double> restored;
+    for (long k = 400; k <= 1000; ++k) {
+        const double t = double(k) * kHistory;
+        if (atMid.due(t)) restored.push_back(t), atMid.check(t, 1.0 - t, 2e-4);
+    }
+    std::vector<double> after;
+    for (const double t : checks)
+        if (t >= 0.4 - 1e-12) after.push_back(t);
+    EXPECT_EQ(restored, after);
+    // From a checkpoint without the state: the window holding 0.4 s starts at 3 windows
+    // (0.3711 s), and the checks after it are the straight run's.
+    DryingStall fromHistory(l);
+    EXPECT_NEAR(fromHistory.windowStart(0.4), 3 * l.window, 1e-15);
+    fromHistory.restoreAt(0.4, 0.63, 2e-4);
+    std::vector<double> rebuilt;
+    for (long k = 400; k <= 1000; ++k) {
+        const double t = double(k) * kHistory;
+        if (fromHistory.due(t)) rebuilt.push_back(t), fromHistory.check(t, 1.0 - t, 2e-4);
+    }
+    EXPECT_EQ(rebuilt, after);
+    // A restore from a state of the wrong size, or of a check that was off, is refused.
+    DryingStall other(l);
+    EXPECT_FALSE(other.restore({1.0, 2.0}));
+    EXPECT_FALSE(other.restore(std::vector<double>(7, 0.0)));
+}
