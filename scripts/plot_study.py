@@ -11,7 +11,9 @@ from plot_common import plt, read_csv
 csv, study, x, xref, xlabel, lines, lref, llabel, y = sys.argv[1:10]
 xref, lref = float(xref), float(lref)
 r = read_csv(csv)
-done = [i for i, s in enumerate(r["status"]) if s == "done" and r.get(y, [""] * 999)[i] != ""]
+# A stalled drying run is a granule too (its drying stopped with liquid left): drawn open.
+done = [i for i, s in enumerate(r["status"]) if s in ("done", "stalled") and r.get(y, [""] * 999)[i] != ""]
+stalled = {i for i in done if r["status"][i] == "stalled"}
 xs = sorted({float(r[x][i]) for i in range(len(r["run"]))})
 ls = sorted({float(r[lines][i]) for i in range(len(r["run"]))}) if lines else [None]
 
@@ -20,7 +22,13 @@ for lv in ls:
     pts = sorted((float(r[x][i]) / xref, float(r[y][i])) for i in done if lv is None or float(r[lines][i]) == lv)
     if pts:
         label = None if lv is None else f"{llabel} = {lv / lref:.3g}"
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
+        line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
+        open_pts = [(float(r[x][i]) / xref, float(r[y][i])) for i in stalled if lv is None or float(r[lines][i]) == lv]
+        if open_pts:
+            ax.plot([p[0] for p in open_pts], [p[1] for p in open_pts], "o", color=line.get_color(),
+                    markerfacecolor="white", zorder=3)
+if stalled:
+    ax.plot([], [], "o", color="0.3", markerfacecolor="white", label="stalled, liquid left")
 ax.set_xscale("log")
 # Ticks at the study's own values (1/10, 1/3, 1, ... of the reference), not at powers of ten.
 from fractions import Fraction  # noqa: E402
@@ -39,7 +47,7 @@ ax.minorticks_off()
 ax.set_xlim(min(xs) / xref / 1.4, max(xs) / xref * 1.4)
 ax.set_xlabel(xlabel)
 ax.set_ylabel(y.replace("_", " "))
-if lines:
+if lines or stalled:
     ax.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(os.path.join(study, "packing_density.png"))
@@ -73,7 +81,8 @@ for i in range(len(r["run"])):
                                           zip(c.get("x", []), c.get("y", []), c.get("radius", []))],
                                          facecolor="0.35", edgecolor="k", linewidth=0.1))
         if i in done:
-            a.text(0.03, 0.03, f"{float(r[y][i]):.3f}", fontsize=6, transform=a.transAxes)
+            a.text(0.03, 0.03, f"{float(r[y][i]):.3f}" + (" stalled" if i in stalled else ""), fontsize=6,
+                   transform=a.transAxes)
     else:
         a.text(0.5, 0.5, "missing", ha="center", va="center", fontsize=7, transform=a.transAxes)
     if row == 0:

@@ -94,43 +94,77 @@ TEST(DryingStall, TheNumbersOfTheStalledWindowAreKept) {
     EXPECT_TRUE(s.check(kDefault.window, 0.048, 2e-4 * (1 + 5e-5)));
     EXPECT_NEAR(s.lossFraction(), 0.04, 1e-12);
     EXPECT_NEAR(s.shrinkageFraction(), 5e-5, 1e-12);
+    EXPECT_NEAR(s.span(), kDefault.window, 1e-15);
 }
 
 TEST(DryingStall, ARestartChecksAtTheSameTimesWithTheSameReference) {
     const DryingStallLimits l{0.1237, 0.1, 1e-4};
-    // A run from the start, checked at every history row.
+    auto liquid = [](double t) { return 1.0 - 0.9 * t; };
+    // A run from the start, checked at every history row; its state after each check.
     DryingStall straight(l);
-    straight.check(0.0, 1.0, 2e-4);
-    std::vector<double> checks;
-    DryingStall atMid(l);
+    straight.check(0.0, liquid(0.0), 2e-4);
+    std::vector<std::vector<double>> states;
+    std::vector<double> atRow400;
     for (long k = 1; k <= 1000; ++k) {
         const double t = double(k) * kHistory;
-        if (k == 400) atMid.restore(straight.state());
-        if (straight.due(t)) checks.push_back(t), straight.check(t, 1.0 - t, 2e-4);
+        if (k == 400) atRow400 = straight.state();
+        if (straight.due(t)) {
+            straight.check(t, liquid(t), 2e-4);
+            if (k >= 400) states.push_back(straight.state());
+        }
     }
-    // Restored from the state at 0.4 s: the same checks after it.
-    std::vector<double> restored;
-    for (long k = 400; k <= 1000; ++k) {
-        const double t = double(k) * kHistory;
-        if (atMid.due(t)) restored.push_back(t), atMid.check(t, 1.0 - t, 2e-4);
-    }
-    std::vector<double> after;
-    for (const double t : checks)
-        if (t >= 0.4 - 1e-12) after.push_back(t);
-    EXPECT_EQ(restored, after);
-    // From a checkpoint without the state: the window holding 0.4 s starts at 3 windows
-    // (0.3711 s), and the checks after it are the straight run's.
+    ASSERT_EQ(states.size(), 5u);
+    auto replay = [&](DryingStall s) {
+        std::vector<std::vector<double>> out;
+        for (long k = 400; k <= 1000; ++k) {
+            const double t = double(k) * kHistory;
+            if (s.due(t)) s.check(t, liquid(t), 2e-4), out.push_back(s.state());
+        }
+        return out;
+    };
+    // Restored from the state before the row at 0.4 s: the same checks, the same references.
+    DryingStall restored(l);
+    ASSERT_EQ(restored.restore(atRow400), DryingStall::Restored::Exactly);
+    EXPECT_EQ(replay(restored), states);
+    // From the history instead (a checkpoint without the state): the window ends a run from
+    // the start has passed by 0.4 s are 0, w, 2w, 3w, and its last check took the row at the
+    // first millisecond at or after 3w.
     DryingStall fromHistory(l);
-    EXPECT_NEAR(fromHistory.windowStart(0.4), 3 * l.window, 1e-15);
-    fromHistory.restoreAt(0.4, 0.63, 2e-4);
-    std::vector<double> rebuilt;
-    for (long k = 400; k <= 1000; ++k) {
-        const double t = double(k) * kHistory;
-        if (fromHistory.due(t)) rebuilt.push_back(t), fromHistory.check(t, 1.0 - t, 2e-4);
-    }
-    EXPECT_EQ(rebuilt, after);
-    // A restore from a state of the wrong size, or of a check that was off, is refused.
-    DryingStall other(l);
-    EXPECT_FALSE(other.restore({1.0, 2.0}));
-    EXPECT_FALSE(other.restore(std::vector<double>(7, 0.0)));
+    const auto ends = fromHistory.windowEndsUpTo(0.4);
+    ASSERT_EQ(ends.size(), 4u);
+    EXPECT_DOUBLE_EQ(ends.back(), 3 * l.window);
+    const double row = std::ceil(ends.back() / kHistory) * kHistory;
+    fromHistory.restoreFromHistory(ends.back() + l.window, row, liquid(row), 2e-4);
+    const auto rebuilt = replay(fromHistory);
+    ASSERT_EQ(rebuilt.size(), states.size());
+    for (std::size_t i = 0; i < rebuilt.size(); ++i)
+        for (std::size_t j = 3; j < 8; ++j) // next check, reference time, liquid, distance
+            EXPECT_NEAR(rebuilt[i][j], states[i][j], 1e-15) << i << " " << j;
+    // Other limits: the same windows; another window, or no state, is not restored.
+    DryingStall looser(DryingStallLimits{l.window, 0.2, 1e-4});
+    EXPECT_EQ(looser.restore(atRow400), DryingStall::Restored::NewLimits);
+    DryingStall longer(DryingStallLimits{2 * l.window, 0.1, 1e-4});
+    EXPECT_EQ(longer.restore(atRow400), DryingStall::Restored::No);
+    EXPECT_EQ(restored.restore({1.0, 2.0}), DryingStall::Restored::No);
+}
+
+TEST(DryingStall, AStalledRunRestoredWithOtherLimitsIsJudgedAgain) {
+    DryingStall s(kDefault);
+    s.check(0.0, 0.05, 2e-4);
+    ASSERT_TRUE(s.check(kDefault.window, 0.048, 2e-4));
+    DryingStall same(kDefault);
+    ASSERT_EQ(same.restore(s.state()), DryingStall::Restored::Exactly);
+    EXPECT_TRUE(same.stalled());
+    DryingStall stricter(DryingStallLimits{kDefault.window, 0.01, 1e-4});
+    ASSERT_EQ(stricter.restore(s.state()), DryingStall::Restored::NewLimits);
+    EXPECT_FALSE(stricter.stalled());
+    EXPECT_FALSE(stricter.due(kDefault.window * 1.5));
+    EXPECT_TRUE(stricter.due(2 * kDefault.window));
+}
+
+TEST(DryingStall, TheD2LawsLeastLossOverAWindow) {
+    EXPECT_NEAR(d2LawLeastLoss(0.2), 1 - std::pow(0.8, 1.5), 1e-15);
+    EXPECT_NEAR(d2LawLeastLoss(0.2), 0.2845, 1e-4);
+    EXPECT_EQ(d2LawLeastLoss(1.0), 1.0);
+    EXPECT_EQ(d2LawLeastLoss(3.0), 1.0);
 }

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -79,6 +80,41 @@ std::optional<double> historyValueAt(const std::filesystem::path& csv, const std
     return best;
 }
 
+std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
+                                                const std::vector<std::string>& columns, double t0,
+                                                double t1) {
+    std::ifstream in(csv);
+    std::string line;
+    if (!std::getline(in, line)) return std::nullopt;
+    std::vector<std::string> names;
+    {
+        std::stringstream s(line);
+        for (std::string n; std::getline(s, n, ',');) names.push_back(n);
+    }
+    if (names.empty() || names[0] != "time") return std::nullopt;
+    std::vector<std::size_t> want;
+    for (const auto& c : columns) {
+        const auto it = std::find(names.begin(), names.end(), c);
+        if (it == names.end()) return std::nullopt;
+        want.push_back(std::size_t(it - names.begin()));
+    }
+    while (std::getline(in, line)) {
+        std::stringstream s(line);
+        std::vector<std::string> v;
+        for (std::string x; std::getline(s, x, ',');) v.push_back(x);
+        if (v.size() != names.size()) continue;
+        try {
+            const double t = std::stod(v[0]);
+            if (t < t0 * (1 - 1e-12) || t > t1 * (1 + 1e-12)) continue;
+            std::vector<double> row = {t};
+            for (const auto w : want) row.push_back(std::stod(v[w]));
+            return row;
+        } catch (const std::exception&) {
+        }
+    }
+    return std::nullopt;
+}
+
 std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
     const std::filesystem::path& dir = o.runDir;
     const auto last = lastSnapshot(dir);
@@ -135,7 +171,10 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
             if (const auto d = number("dry")) facts.dry = *d != 0.0;
         if (facts.simulatedTime == 0)
             if (const auto t = number("simulated_time")) facts.simulatedTime = *t;
-        if (const auto st = number("stalled")) facts.stalled = *st != 0.0;
+        // Stalled holds for the state the run ended in: the last snapshot of that time.
+        if (const auto st = number("stalled"), t = number("simulated_time");
+            st && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
+            facts.stalled = *st != 0.0;
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace granula {
 
@@ -15,6 +16,12 @@ std::optional<double> snapshotTime(const std::filesystem::path& pvd,
 // file or the column is absent.
 std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
                                      double t);
+
+// The first row of history.csv whose time lies in [t0, t1] (within 1e-12 of either end): its
+// time, then the values of `columns`; none if there is no such row or a column is absent.
+std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
+                                                const std::vector<std::string>& columns, double t0,
+                                                double t1);
 
 struct AnalyzeOptions {
     std::filesystem::path runDir;

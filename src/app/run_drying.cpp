@@ -103,12 +103,25 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     {
         const EvaporationParams e = readEvaporation(c);
         const double speedup = c.real("evaporation.speedup");
-        if (c.boolean("evaporation.enabled") && e.d2Slope() < 0) {
-            const double r0 = b.fluid.dropRadius;
-            stallLimits.window = c.real("drying.stall_window") * r0 * r0 / (-e.d2Slope() * speedup);
-        }
+        const double w = c.real("drying.stall_window");
+        if (w > 0 && w < 0.01)
+            c.fail("drying.stall_window",
+                   fmt::format("{:g} is too short a window to judge a drying by: allowed 0 (no "
+                               "check) or 0.01 to 10 drying times",
+                               w));
         stallLimits.liquidLoss = c.real("drying.stall_liquid_loss");
         stallLimits.shrinkage = c.real("drying.stall_shrinkage");
+        if (c.boolean("evaporation.enabled") && e.d2Slope() < 0 && w > 0) {
+            const double r0 = b.fluid.dropRadius;
+            stallLimits.window = w * r0 * r0 / (-e.d2Slope() * speedup);
+            if (stallLimits.liquidLoss >= d2LawLeastLoss(w))
+                fmt::print(stderr,
+                           "warning: drying.stall_liquid_loss = {:g} is not below the {:.3g} of "
+                           "its liquid that a drop drying by the d2-law loses over a window of "
+                           "drying.stall_window = {:g} drying times at its start: a drying that "
+                           "goes on may end as stalled\n",
+                           stallLimits.liquidLoss, d2LawLeastLoss(w), w);
+        }
     }
     DryingStall stall(stallLimits);
 
@@ -177,14 +190,29 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
         if (stall.enabled()) {
             const double t = fluid.time();
-            if (!r.has("run.stall") || !stall.restore(r.read<double>("run.stall"))) {
-                // An earlier version's checkpoint, or the check was off: the window that holds
-                // the restart starts where the history says the run was at its start.
-                const double t0 = stall.windowStart(t);
-                const auto liquid = historyValueAt(o.outputDir / "history.csv", "liquid_left", t0);
-                const auto dist = historyValueAt(o.outputDir / "history.csv", "mean_distance", t0);
-                stall.restoreAt(t, liquid ? *liquid : run.liquidLeft(),
-                                dist ? *dist : run.meanDistanceToCentre());
+            const auto how = r.has("run.stall") ? stall.restore(r.read<double>("run.stall"))
+                                                : DryingStall::Restored::No;
+            if (how == DryingStall::Restored::No) {
+                // An earlier version's checkpoint, the check off or another window: the last
+                // check a run from the start made by now took the first history row at or after
+                // its window's end. Where that row is not written yet, the check is still to
+                // come, against the window before.
+                const auto ends = stall.windowEndsUpTo(t);
+                const auto file = o.outputDir / "history.csv";
+                const std::vector<std::string> cols = {"liquid_left", "mean_distance"};
+                auto row = historyRowIn(file, cols, ends.back(), t);
+                double next = ends.back() + stall.limits().window;
+                if (!row && ends.size() > 1) {
+                    next = ends.back();
+                    row = historyRowIn(file, cols, ends[ends.size() - 2], t);
+                }
+                if (row)
+                    stall.restoreFromHistory(next, (*row)[0], (*row)[1], (*row)[2]);
+                else // no history to go by: the window starts at the restart
+                    stall.restoreFromHistory(next, t, run.liquidLeft(), run.meanDistanceToCentre());
+            } else if (how == DryingStall::Restored::NewLimits) {
+                fmt::print("note: the stall limits changed: the drying is judged by them at the "
+                           "next check\n");
             }
         }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
@@ -390,6 +418,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const long demStepsBefore = dem.steps();
     auto dry = [&] { return run.liquidLeft() < endLiquid; };
     double lastLoss = 0.0; // liquid fraction the last step evaporated
+    // A finished run that goes on (a later end time, the stall check off) is unfinished again
+    // until it ends: its granule.json, which tells a sweep it is done, goes until then.
+    if (o.restart && fluid.time() < endTime * (1 - 1e-12) && !dry() && !stall.stalled() &&
+        std::filesystem::remove(o.outputDir / "granule.json"))
+        fmt::print("the run goes on: its granule.json is written again when it ends\n");
     while (fluid.time() < endTime * (1 - 1e-12) && !dry() && !stall.stalled()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
@@ -459,9 +492,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "film in the particle network does not dry. The granule is measured as it stands; "
             "granula run {}/case.toml --restart --set drying.stall_window=0 goes on to the end "
             "time.\n",
-            stall.limits().window, 100 * run.liquidLeft(), stall.lossFraction(),
-            stall.limits().liquidLoss, stall.shrinkageFraction(), stall.limits().shrinkage,
-            o.outputDir.string());
+            stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
+            stall.shrinkageFraction(), stall.limits().shrinkage, o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()             ? "dry"

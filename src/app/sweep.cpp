@@ -215,16 +215,24 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         if (touch != r.end() && touch->second == "1") s += ", touches the box";
         return s;
     };
-    for (const auto& r : results)
+    std::size_t stalledRuns = 0;
+    for (const auto& r : results) {
         if (notDryYet(r)) ++notDry;
+        if (stalled(r)) ++stalledRuns;
+    }
     std::ofstream md(dir / "REPORT.md");
     md << "# " << st.title << "\n\n"
-       << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}.\n\n", st.file.string(),
-                      st.baseCase.string(), st.runs.size(), done,
+       << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}{}.\n\n",
+                      st.file.string(), st.baseCase.string(), st.runs.size(), done,
                       notDry ? fmt::format(" ({} of them not dry: they reached their end time "
                                            "first, and their figures are not a granule's)",
                                            notDry)
-                             : std::string());
+                             : std::string(),
+                      stalledRuns ? fmt::format(" ({} of them stalled: their drying stopped with "
+                                                "liquid left, and their granule is measured as "
+                                                "it stood; open markers in the figure)",
+                                                stalledRuns)
+                                  : std::string());
     if (!st.runs.empty() && !st.fixed.empty()) {
         md << "Set in every run:";
         for (const auto& [k, v] : st.runs[0].values)

@@ -16,7 +16,7 @@ void declareDryingKeys(Schema& s) {
            "the run ends as stalled when, over a window of this fraction of the d2-law drying "
            "time, the liquid left fell by less than drying.stall_liquid_loss of itself and the "
            "particles' mean distance to their centre moved by less than drying.stall_shrinkage "
-           "of itself (0: run on to the end time)")
+           "of itself (0: run on to the end time; else at least 0.01)")
         .range(0.0, 10.0)
         .defaultsTo(0.2);
     s.real("drying.stall_liquid_loss", "",

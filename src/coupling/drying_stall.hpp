@@ -5,7 +5,8 @@
 // is concave: the drop then loses a few per cent of what is left per tenth of a second, and the
 // particles no longer move. A run that waited for it to dry would spend hours on a granule
 // that no longer changes. The check compares the run at the ends of fixed windows of simulated
-// time (multiples of the window from t = 0, so a restart checks at the same times).
+// time (multiples of the window from t = 0, summed as a run from the start sums them, so a
+// restart checks at the same times).
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,12 @@ struct DryingStallLimits {
     double shrinkage = 1e-4; // ... and the mean distance to the centre moves less than this
 };
 
+// The smallest fraction of its liquid a drop drying by the d²-law loses over a window of
+// `window` drying times (at its start): 1 − (1 − w)^(3/2).
+inline double d2LawLeastLoss(double window) {
+    return window >= 1 ? 1.0 : 1.0 - std::pow(1.0 - window, 1.5);
+}
+
 class DryingStall {
   public:
     DryingStall() = default;
@@ -26,7 +33,7 @@ class DryingStall {
     // Whether the run at time t has reached the end of a window.
     bool due(double t) const { return enabled() && t >= nextCheck_ * (1 - 1e-12); }
     // At the end of a window (and once at the start of the run, for the first window's
-    // start): has the run stalled over it? Then the next window starts at t.
+    // start): has the run stalled since the last check? Then the next window starts at t.
     bool check(double t, double liquidLeft, double meanDistance) {
         if (!enabled()) return false;
         stalled_ = hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_ &&
@@ -34,55 +41,67 @@ class DryingStall {
         if (stalled_) {
             lossFraction_ = (refLiquid_ - liquidLeft) / refLiquid_;
             shrinkageFraction_ = std::abs(meanDistance - refDistance_) / refDistance_;
+            span_ = t - refTime_;
         }
-        refLiquid_ = liquidLeft, refDistance_ = meanDistance, hasReference_ = true;
+        refTime_ = t, refLiquid_ = liquidLeft, refDistance_ = meanDistance, hasReference_ = true;
         advancePast(t);
         return stalled_;
     }
     bool stalled() const { return stalled_; }
-    double lossFraction() const { return lossFraction_; }           // over the stalled window
-    double shrinkageFraction() const { return shrinkageFraction_; } // over the stalled window
+    // Over the span that stalled (the time between its two checks):
+    double lossFraction() const { return lossFraction_; }
+    double shrinkageFraction() const { return shrinkageFraction_; }
+    double span() const { return span_; }
     const DryingStallLimits& limits() const { return limits_; }
 
-    // The state a checkpoint keeps, as numbers: the next check, what the run was at the
-    // window's start, and whether (and by how much) it has stalled. A stalled run restarted
-    // with the check on ends at once, as a dry one does.
+    // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
+    // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
+    // restarted with the check on and the same limits ends at once, as a dry one does.
     std::vector<double> state() const {
-        return {nextCheck_,         refLiquid_,    refDistance_,      hasReference_ ? 1. : 0.,
-                stalled_ ? 1. : 0., lossFraction_, shrinkageFraction_};
+        return {limits_.window,     limits_.liquidLoss, limits_.shrinkage,  nextCheck_,
+                refTime_,           refLiquid_,         refDistance_,       hasReference_ ? 1. : 0.,
+                stalled_ ? 1. : 0., lossFraction_,      shrinkageFraction_, span_};
     }
-    bool restore(const std::vector<double>& s) {
-        if (s.size() != 7 || !(s[0] > 0)) return false;
-        nextCheck_ = s[0], refLiquid_ = s[1], refDistance_ = s[2], hasReference_ = s[3] != 0;
-        stalled_ = s[4] != 0, lossFraction_ = s[5], shrinkageFraction_ = s[6];
-        return true;
+    enum class Restored { Exactly, NewLimits, No };
+    // Exactly: as the checkpoint left it. NewLimits: the same windows, the stall judged again
+    // at the next check by the new liquid and shrinkage limits. No: another window (or no
+    // state): the caller restores from the run's history (restoreFromHistory).
+    Restored restore(const std::vector<double>& s) {
+        if (!enabled() || s.size() != 12 || s[0] != limits_.window || !(s[3] > 0))
+            return Restored::No;
+        nextCheck_ = s[3], refTime_ = s[4], refLiquid_ = s[5], refDistance_ = s[6];
+        hasReference_ = s[7] != 0;
+        const bool same = s[1] == limits_.liquidLoss && s[2] == limits_.shrinkage;
+        stalled_ = same && s[8] != 0;
+        lossFraction_ = s[9], shrinkageFraction_ = s[10], span_ = s[11];
+        return same ? Restored::Exactly : Restored::NewLimits;
     }
-    // A run restarted from a checkpoint that did not keep the state: the check after t is where
-    // a run from the start would make it; the window before it starts at what the run was at
-    // windowStart(t) (read from its history).
-    void restoreAt(double t, double refLiquid, double refDistance) {
-        nextCheck_ = limits_.window;
-        advancePast(t);
-        refLiquid_ = refLiquid, refDistance_ = refDistance, hasReference_ = true;
+    // The window ends a run from the start has passed by time t, 0 first, as it sums them.
+    std::vector<double> windowEndsUpTo(double t) const {
+        std::vector<double> ends = {0.0};
+        if (!enabled()) return ends;
+        for (double next = limits_.window; next <= t * (1 + 1e-12); next += limits_.window)
+            ends.push_back(next);
+        return ends;
     }
-    double windowStart(double t) const {
-        if (!enabled()) return 0.0;
-        double next = limits_.window;
-        while (next <= t * (1 + 1e-12)) next += limits_.window;
-        return next - limits_.window;
+    // A restart without the state: the next check, and the run at the last check before it
+    // (the history's row there).
+    void restoreFromHistory(double nextCheck, double refTime, double refLiquid,
+                            double refDistance) {
+        nextCheck_ = nextCheck, refTime_ = refTime, refLiquid_ = refLiquid;
+        refDistance_ = refDistance, hasReference_ = true, stalled_ = false;
     }
 
   private:
-    // The same sums as a run from the start makes: windows of the same ends on a restart.
     void advancePast(double t) {
         if (!enabled()) return;
         while (nextCheck_ <= t * (1 + 1e-12)) nextCheck_ += limits_.window;
     }
     DryingStallLimits limits_;
     double nextCheck_ = 0;
-    double refLiquid_ = 0, refDistance_ = 0;
+    double refTime_ = 0, refLiquid_ = 0, refDistance_ = 0;
     bool hasReference_ = false, stalled_ = false;
-    double lossFraction_ = 0, shrinkageFraction_ = 0;
+    double lossFraction_ = 0, shrinkageFraction_ = 0, span_ = 0;
 };
 
 } // namespace granula

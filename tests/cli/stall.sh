@@ -10,8 +10,11 @@ granula=$1; src=$2; out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 c="$src/tests/cases/tiny_drop.toml"
 loose=(--set drying.stall_window=0.1 --set drying.stall_liquid_loss=1 --set drying.stall_shrinkage=0.002)
-"$granula" run "$c" -o "$out/straight" --threads 2 "${loose[@]}" > "$out/log.txt"
-grep -q "^drying stalled: over the last 0.0001996 s the liquid left" "$out/log.txt" ||
+"$granula" run "$c" -o "$out/straight" --threads 2 "${loose[@]}" > "$out/log.txt" 2> "$out/err.txt"
+# Limits a drying by the d2-law could meet are taken, with a warning.
+grep -q "warning: drying.stall_liquid_loss = 1 is not below the 0.146 of its liquid" "$out/err.txt" ||
+  { cat "$out/err.txt"; exit 1; }
+grep -q "^drying stalled: over the last 0.0002 s the liquid left" "$out/log.txt" ||
   { cat "$out/log.txt"; exit 1; }
 grep -q "^stalled at t = 1.6000e-03 s" "$out/log.txt"
 grep -q "granula run $out/straight/case.toml --restart --set drying.stall_window=0 goes on" "$out/log.txt"
@@ -23,10 +26,17 @@ grep -q 'timestep="0.0016"' "$out/straight/particles.pvd"
 # analyze measures the last snapshot again and keeps what the run recorded.
 "$granula" analyze "$out/straight" > /dev/null
 grep -q '"stalled": 1' "$out/straight/granule.json"
-# By the default limits the same drop dries: not stalled.
+# By the default limits the same drop dries: not stalled, and the check changed nothing of its
+# history.
 "$granula" run "$c" -o "$out/dry" --threads 2 > /dev/null
 grep -q '"dry": 1' "$out/dry/granule.json"
 grep -q '"stalled": 0' "$out/dry/granule.json"
+"$granula" run "$c" -o "$out/nocheck" --threads 2 --set drying.stall_window=0 > /dev/null
+cmp "$out/dry/history.csv" "$out/nocheck/history.csv"
+if grep -q '"stalled"' "$out/nocheck/granule.json"; then echo "stalled written with the check off"; exit 1; fi
+# Without evaporation there is no drying time to judge by: no check.
+"$granula" run "$c" -o "$out/noevap" --threads 1 --set evaporation.enabled=false --set simulation.end_time=2e-4 > /dev/null
+if grep -q '"stalled"' "$out/noevap/granule.json"; then echo "stalled written without evaporation"; exit 1; fi
 
 # Stopped between two checks and restarted: the same end, to the bit. (At 5e-4 the end time
 # is where the straight run's history lands, five sums of 1e-4: a run's last step ends on its
@@ -43,12 +53,18 @@ if grep -q '"stalled"' "$out/old/granule.json"; then echo "stalled written with 
 "$granula" run "$out/old/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/olog.txt"
 grep -q "^stalled at t = 1.6000e-03 s" "$out/olog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/old/history.csv")
-# A stalled run restarted as it is ends at once; with the check off it dries.
+# A stalled run restarted as it is ends at once; with other limits it is judged again at the
+# next check; with the check off it dries.
+cp -r "$out/straight" "$out/stricter"
 rows=$(wc -l < "$out/straight/history.csv")
 "$granula" run "$out/straight/case.toml" --restart --threads 2 > "$out/again.txt"
 grep -q "^stalled at t = 1.6000e-03 s" "$out/again.txt"
 test "$(wc -l < "$out/straight/history.csv")" -eq "$rows"
+"$granula" run "$out/stricter/case.toml" --restart --threads 2 --set drying.stall_shrinkage=1e-6 > "$out/stricter.txt"
+grep -q "the stall limits changed" "$out/stricter.txt"
+grep -q "^dry at t = " "$out/stricter.txt"
 "$granula" run "$out/straight/case.toml" --restart --threads 2 --set drying.stall_window=0 > "$out/on.txt"
+grep -q "granule.json is written again when it ends" "$out/on.txt"
 grep -q "^dry at t = " "$out/on.txt"
 grep -q '"dry": 1' "$out/straight/granule.json"
 if grep -q '"stalled"' "$out/straight/granule.json"; then echo "stalled written with the check off"; exit 1; fi
@@ -69,7 +85,11 @@ grep -q "^stall_liquid_loss-1.0,stalled," "$out/s/results.csv" || { cat "$out/s/
 grep -q "^stall_liquid_loss-0.1,done," "$out/s/results.csv"
 grep -q "| stalled with 9.7 % of its liquid left |" "$out/s/REPORT.md" || { cat "$out/s/REPORT.md"; exit 1; }
 if grep -q "not dry" "$out/s/REPORT.md"; then echo "a stalled run reported as not dry"; exit 1; fi
+grep -q "(1 of them stalled: their drying stopped with liquid left" "$out/s/REPORT.md"
 # Out of range: named, with the range.
+if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_window=0.001 2>&1); then
+  echo "stall_window = 0.001 accepted"; exit 1; fi
+grep -q "drying.stall_window.*allowed 0 (no check) or 0.01 to 10" <<<"$msg" || { echo "message: $msg"; exit 1; }
 if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_liquid_loss=0 2>&1); then
   echo "stall_liquid_loss = 0 accepted"; exit 1; fi
 grep -q "drying.stall_liquid_loss" <<<"$msg" || { echo "message: $msg"; exit 1; }
