@@ -159,6 +159,11 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const bool timePhases = dem.body.centralAcceleration != 0.0 && pullEnd < endTime;
     long pullSteps = -1;
     double pullWall = 0.0;
+    // A finished run that goes on (a later end time) is unfinished again until it ends: its
+    // granule.json, which tells a sweep it is done, goes until then.
+    if (o.restart && dem.steps() < totalSteps &&
+        std::filesystem::remove(o.outputDir / "granule.json"))
+        fmt::print("the run goes on: its granule.json is written again when it ends\n");
     while (dem.steps() < totalSteps) {
         const double tEnd = (dem.steps() + 1) * s.dt;
         const bool last = dem.steps() + 1 == totalSteps;

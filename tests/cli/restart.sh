@@ -13,6 +13,9 @@ test -f "$out/split/checkpoint.bin"
 cp "$out/split/granule.json" "$out/first_granule.json"
 "$granula" run "$out/split/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 > "$out/log.txt"
 grep -q "restarted from" "$out/log.txt"
+# A finished run that goes on loses its granule.json until it ends (a sweep would take it for
+# done), and writes it again then.
+grep -q "its granule.json is written again when it ends" "$out/log.txt"
 # The run's case.toml now says what the run went on with (a later restart without the --set
 # keeps it), and still names the case it started from.
 head -1 "$out/split/case.toml" | grep -q "^# resolved from $out/c.toml$"
