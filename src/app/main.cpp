@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"slurm"}));
     sweep->add_flag("--collect", collect,
                     "only gather finished runs into results.csv, figures, REPORT.md");
+    bool noRetry = false;
+    sweep->add_flag("--no-retry", noRetry,
+                    "do not try a run that blew up once more with a smaller step (solver.cfl)");
     std::vector<std::string> sweepSet;
     sweep->add_option("--set", sweepSet,
                       "set a case key in every run: --set key=value (repeatable; not an axis)");
@@ -207,6 +210,7 @@ int main(int argc, char** argv) {
             so.threads = threads;
             so.emitSlurm = emitSlurm;
             so.collectOnly = collect;
+            so.retryBlowUps = !noRetry;
             return runSweep(st, so);
         }
         if (*validate) {

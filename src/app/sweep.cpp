@@ -1,5 +1,7 @@
 #include "app/sweep.hpp"
 
+#include "app/case_types.hpp"
+
 #include "core/error.hpp"
 #include "io/plot.hpp"
 #include "io/progress.hpp"
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -44,6 +47,22 @@ std::vector<std::string> runArguments(const Study& st, const StudyRun& run,
     if (std::filesystem::exists(dir / "checkpoint.bin")) a.push_back("--restart");
     for (const auto& s : run.overrides()) a.push_back("--set"), a.push_back(s);
     return a;
+}
+
+// The exit status of `granula run` that stopped on the blow-up check (main.cpp).
+constexpr int kBlowUpStatus = 3;
+
+// The run's solver.cfl, from its resolved case.toml; none where the case has no such key or
+// the file does not read.
+std::optional<double> runCfl(const std::filesystem::path& dir) {
+    try {
+        Schema schema;
+        const auto [type, c] = readCaseFile(dir / "case.toml", {}, schema);
+        if (!schema.find("solver.cfl")) return std::nullopt;
+        return c.real("solver.cfl");
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
 }
 
 pid_t spawn(const std::filesystem::path& exe, const std::vector<std::string>& args,
@@ -333,6 +352,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
         shareOf[todo[k]] = k;
     }
     std::map<pid_t, std::size_t> running;
+    std::set<std::size_t> retried; // runs given their second try in this sweep
     std::size_t next = 0, finished = 0, failed = 0;
     while (next < todo.size() || !running.empty()) {
         while (next < todo.size() && int(running.size()) < jobs) {
@@ -365,6 +385,29 @@ int runSweep(const Study& st, const SweepOptions& o) {
         const auto& run = st.runs[it->second];
         const bool ok =
             WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
+        const auto rd = o.outputDir / run.name;
+        if (!ok && o.retryBlowUps && WIFEXITED(status) && WEXITSTATUS(status) == kBlowUpStatus &&
+            !retried.count(it->second)) {
+            // A blow-up repeats to the bit from the same checkpoint: the second try takes a
+            // smaller step, which the restart writes into the run's case.toml, so a later
+            // resume keeps it (the 3 sigma0 study run went on this way with 0.3 -> 0.2).
+            if (const auto cfl = runCfl(rd)) {
+                const std::string set = fmt::format("solver.cfl={:.6g}", *cfl * 2.0 / 3.0);
+                auto args = runArguments(st, run, rd, threads);
+                args.push_back("--set"), args.push_back(set);
+                fmt::print("\nrun {} blew up (see {}); trying it once more from {} with {}\n",
+                           run.name, (rd / "log.txt").string(),
+                           std::filesystem::exists(rd / "checkpoint.bin") ? "its last checkpoint"
+                                                                          : "the start",
+                           set);
+                std::fflush(stdout);
+                retried.insert(it->second);
+                const std::size_t index = it->second;
+                running.erase(it);
+                running[spawn(exe, args, rd / "log.txt")] = index;
+                continue;
+            }
+        }
         ++finished;
         shares[shareOf[it->second]].now = 1;
         if (!ok) {

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# A sweep tries a run that blew up once more, from its last checkpoint, with solver.cfl at 2/3
+# of its value (written into the run's case.toml, so a later resume keeps it); a run that blows
+# up again is reported failed; --no-retry leaves it at the first failure.
+set -euo pipefail
+granula=$1; src=$2; out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+# The tiny drop under a gravity no step the capillary limit allows can carry: it blows up on
+# its first step, before any checkpoint, at any solver.cfl (the first step starts at rest), so
+# the second try starts again and fails too.
+sed -e 's/^\[fluid\]$/[fluid]\ngravity = [0.0, 0.0, -1e7]/' "$src/tests/cases/tiny_drop.toml" > "$out/heavy.toml"
+grep -q "^gravity = " "$out/heavy.toml"
+cat > "$out/study.toml" <<'TOML'
+[study]
+base = "heavy.toml"
+[[rows]]
+"particles.cohesion_wet" = 75e3
+TOML
+set +e
+"$granula" sweep "$out/study.toml" -o "$out/s" --threads 1 > "$out/log.txt" 2>&1
+rc=$?
+set -e
+test "$rc" -ne 0 || { echo "a sweep with a failed run returned 0"; exit 1; }
+run="$out/s/cohesion_wet-75000.0"
+grep -q "run cohesion_wet-75000.0 blew up (see $run/log.txt); trying it once more from the start with solver.cfl=0.2$" "$out/log.txt" ||
+  { cat "$out/log.txt"; exit 1; }
+grep -q "run cohesion_wet-75000.0 failed" "$out/log.txt"
+test "$(grep -c "blow-up at fluid step" "$run/log.txt")" -eq 2
+# The second try ran with the smaller step, and the run's case.toml keeps it.
+grep -Eq "^cfl = 0.2( |$)" "$run/case.toml" || { grep -n "cfl" "$run/case.toml"; exit 1; }
+grep -q "^| \[cohesion_wet-75000.0\](cohesion_wet-75000.0/) | 75000.0 | unfinished" "$out/s/REPORT.md"
+# Without retries: one try.
+set +e
+"$granula" sweep "$out/study.toml" -o "$out/n" --threads 1 --no-retry > "$out/nlog.txt" 2>&1
+set -e
+if grep -q "trying it once more" "$out/nlog.txt"; then echo "--no-retry retried"; exit 1; fi
+test "$(grep -c "blow-up at fluid step" "$out/n/cohesion_wet-75000.0/log.txt")" -eq 1
+echo "sweep retry ok"
