@@ -161,7 +161,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
     double pullWall = 0.0;
     // A finished run that goes on (a later end time) is unfinished again until it ends: its
     // granule.json, which tells a sweep it is done, goes until then.
-    if (o.restart && dem.steps() < totalSteps &&
+    if (o.restart && dem.steps() < totalSteps && dem.time() < endTime * (1 - 1e-12) &&
         std::filesystem::remove(o.outputDir / "granule.json"))
         fmt::print("the run goes on: its granule.json is written again when it ends\n");
     while (dem.steps() < totalSteps) {

@@ -65,6 +65,15 @@ std::optional<double> runCfl(const std::filesystem::path& dir) {
     }
 }
 
+// The last blow-up message in a run's log, or "".
+std::string lastBlowUp(const std::filesystem::path& log) {
+    std::ifstream in(log);
+    std::string line, last;
+    while (std::getline(in, line))
+        if (line.find("blow-up at fluid step") != std::string::npos) last = line;
+    return last;
+}
+
 pid_t spawn(const std::filesystem::path& exe, const std::vector<std::string>& args,
             const std::filesystem::path& log) {
     const pid_t pid = fork();
@@ -390,8 +399,21 @@ int runSweep(const Study& st, const SweepOptions& o) {
             !retried.count(it->second)) {
             // A blow-up repeats to the bit from the same checkpoint: the second try takes a
             // smaller step, which the restart writes into the run's case.toml, so a later
-            // resume keeps it (the 3 sigma0 study run went on this way with 0.3 -> 0.2).
-            if (const auto cfl = runCfl(rd)) {
+            // resume keeps it (the 3 sigma0 study run went on this way with 0.3 -> 0.2). Only
+            // where the fluid's CFL number tripped the check (a smaller step does not help the
+            // DEM's overlaps), and not where the study sets solver.cfl itself: its --set would
+            // undo the change on the next resume, or the run would not be the one it names.
+            const auto cfl = runCfl(rd);
+            const auto sets = run.overrides();
+            const bool studySetsCfl = std::any_of(sets.begin(), sets.end(), [](const auto& s) {
+                return s.rfind("solver.cfl=", 0) == 0;
+            });
+            const bool cflBlowUp = lastBlowUp(rd / "log.txt").find("(CFL ") != std::string::npos;
+            if (cfl && cflBlowUp && studySetsCfl)
+                fmt::print("\nrun {} blew up on the CFL check; not tried again, as the study sets "
+                           "solver.cfl itself\n",
+                           run.name);
+            if (cfl && cflBlowUp && !studySetsCfl) {
                 const std::string set = fmt::format("solver.cfl={:.6g}", *cfl * 2.0 / 3.0);
                 auto args = runArguments(st, run, rd, threads);
                 args.push_back("--set"), args.push_back(set);

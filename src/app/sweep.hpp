@@ -17,8 +17,8 @@ struct SweepOptions {
     int threads = 0; // total threads to divide among the jobs (0: all cores)
     bool emitSlurm = false;
     bool collectOnly = false;
-    // A run that stops on the blow-up check (exit status 3) is tried once more from its last
-    // checkpoint with solver.cfl at 2/3 of its value, where its case has that key.
+    // A run that stops on the fluid's CFL blow-up check is tried once more from its last
+    // checkpoint with solver.cfl at 2/3 of its value, where the study does not set that key.
     bool retryBlowUps = true;
 };
 

@@ -29,6 +29,21 @@ test "$(grep -c "blow-up at fluid step" "$run/log.txt")" -eq 2
 # The second try ran with the smaller step, and the run's case.toml keeps it.
 grep -Eq "^cfl = 0.2( |$)" "$run/case.toml" || { grep -n "cfl" "$run/case.toml"; exit 1; }
 grep -q "^| \[cohesion_wet-75000.0\](cohesion_wet-75000.0/) | 75000.0 | unfinished" "$out/s/REPORT.md"
+# A study that sets solver.cfl itself is not retried: a resume would set it back.
+cat > "$out/fixed.toml" <<'TOML'
+[study]
+base = "heavy.toml"
+[fixed]
+"solver.cfl" = 0.3
+[[rows]]
+"particles.cohesion_wet" = 75e3
+TOML
+set +e
+"$granula" sweep "$out/fixed.toml" -o "$out/f" --threads 1 > "$out/flog.txt" 2>&1
+set -e
+grep -q "run cohesion_wet-75000.0 blew up on the CFL check; not tried again, as the study sets solver.cfl itself" "$out/flog.txt" ||
+  { cat "$out/flog.txt"; exit 1; }
+test "$(grep -c "blow-up at fluid step" "$out/f/cohesion_wet-75000.0/log.txt")" -eq 1
 # Without retries: one try.
 set +e
 "$granula" sweep "$out/study.toml" -o "$out/n" --threads 1 --no-retry > "$out/nlog.txt" 2>&1
