@@ -368,9 +368,17 @@ int runSweep(const Study& st, const SweepOptions& o) {
             const auto& run = st.runs[todo[next]];
             const auto rd = o.outputDir / run.name;
             std::filesystem::create_directories(rd);
-            running[spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt")] = todo[next];
+            const pid_t pid = spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt");
+            if (pid > 0) {
+                running[pid] = todo[next];
+            } else { // no process to run it in: counted as failed, the others go on
+                ++finished, ++failed;
+                shares[shareOf[todo[next]]].now = 1;
+                fmt::print("\nrun {} failed: no process could be started for it\n", run.name);
+            }
             ++next;
         }
+        if (running.empty()) continue; // every start failed: on to the next runs, if any
         // Poll, so that the progress line moves while runs of many minutes are in flight: each
         // counts with the fraction its own progress line reports.
         int status = 0;
@@ -426,7 +434,13 @@ int runSweep(const Study& st, const SweepOptions& o) {
                 retried.insert(it->second);
                 const std::size_t index = it->second;
                 running.erase(it);
-                running[spawn(exe, args, rd / "log.txt")] = index;
+                if (const pid_t again = spawn(exe, args, rd / "log.txt"); again > 0) {
+                    running[again] = index;
+                    continue;
+                }
+                fmt::print("\nrun {}: no process could be started for its second try\n", run.name);
+                ++finished, ++failed;
+                shares[shareOf[index]].now = 1;
                 continue;
             }
         }
