@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -50,69 +51,65 @@ std::optional<double> snapshotTime(const std::filesystem::path& pvd,
     return std::nullopt;
 }
 
-std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
-                                     double t) {
+namespace {
+std::vector<std::string> splitCsv(const std::string& line) {
+    std::vector<std::string> v;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) v.push_back(x);
+    return v;
+}
+
+// Calls row(time, values of `columns`) for each well-formed row of a history.csv, until it
+// returns false; false if the file, its time column or one of the columns is absent.
+bool forEachHistoryRow(const std::filesystem::path& csv, const std::vector<std::string>& columns,
+                       const std::function<bool(double, const std::vector<double>&)>& row) {
     std::ifstream in(csv);
     std::string line;
-    if (!std::getline(in, line)) return std::nullopt;
-    std::vector<std::string> names;
-    {
-        std::stringstream s(line);
-        for (std::string n; std::getline(s, n, ',');) names.push_back(n);
+    if (!std::getline(in, line)) return false;
+    const auto names = splitCsv(line);
+    if (names.empty() || names[0] != "time") return false;
+    std::vector<std::size_t> want;
+    for (const auto& c : columns) {
+        const auto it = std::find(names.begin(), names.end(), c);
+        if (it == names.end()) return false;
+        want.push_back(std::size_t(it - names.begin()));
     }
-    std::size_t want = names.size();
-    for (std::size_t i = 0; i < names.size(); ++i)
-        if (names[i] == column) want = i;
-    if (want == names.size() || names.empty() || names[0] != "time") return std::nullopt;
-    std::optional<double> best;
-    double bestGap = std::numeric_limits<double>::infinity();
+    std::vector<double> values(want.size());
     while (std::getline(in, line)) {
-        std::stringstream s(line);
-        std::vector<std::string> v;
-        for (std::string x; std::getline(s, x, ',');) v.push_back(x);
+        const auto v = splitCsv(line);
         if (v.size() != names.size()) continue;
         try {
-            const double gap = std::abs(std::stod(v[0]) - t);
-            if (gap < bestGap) bestGap = gap, best = std::stod(v[want]);
-        } catch (const std::exception&) {
+            for (std::size_t k = 0; k < want.size(); ++k) values[k] = std::stod(v[want[k]]);
+            if (!row(std::stod(v[0]), values)) break;
+        } catch (const std::exception&) { // a cell that is not a number: the row is skipped
         }
     }
+    return true;
+}
+} // namespace
+
+std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
+                                     double t) {
+    std::optional<double> best;
+    double bestGap = std::numeric_limits<double>::infinity();
+    forEachHistoryRow(csv, {column}, [&](double time, const std::vector<double>& v) {
+        if (const double gap = std::abs(time - t); gap < bestGap) bestGap = gap, best = v[0];
+        return true;
+    });
     return best;
 }
 
 std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
                                                 const std::vector<std::string>& columns, double t0,
                                                 double t1) {
-    std::ifstream in(csv);
-    std::string line;
-    if (!std::getline(in, line)) return std::nullopt;
-    std::vector<std::string> names;
-    {
-        std::stringstream s(line);
-        for (std::string n; std::getline(s, n, ',');) names.push_back(n);
-    }
-    if (names.empty() || names[0] != "time") return std::nullopt;
-    std::vector<std::size_t> want;
-    for (const auto& c : columns) {
-        const auto it = std::find(names.begin(), names.end(), c);
-        if (it == names.end()) return std::nullopt;
-        want.push_back(std::size_t(it - names.begin()));
-    }
-    while (std::getline(in, line)) {
-        std::stringstream s(line);
-        std::vector<std::string> v;
-        for (std::string x; std::getline(s, x, ',');) v.push_back(x);
-        if (v.size() != names.size()) continue;
-        try {
-            const double t = std::stod(v[0]);
-            if (t < t0 * (1 - 1e-12) || t > t1 * (1 + 1e-12)) continue;
-            std::vector<double> row = {t};
-            for (const auto w : want) row.push_back(std::stod(v[w]));
-            return row;
-        } catch (const std::exception&) {
-        }
-    }
-    return std::nullopt;
+    std::optional<std::vector<double>> found;
+    forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
+        if (time < t0 * (1 - 1e-12) || time > t1 * (1 + 1e-12)) return true;
+        found = std::vector<double>{time};
+        found->insert(found->end(), v.begin(), v.end());
+        return false;
+    });
+    return found;
 }
 
 std::filesystem::path analyzeRun(const AnalyzeOptions& o) {

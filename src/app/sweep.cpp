@@ -74,6 +74,27 @@ std::string lastBlowUp(const std::filesystem::path& log) {
     return last;
 }
 
+// The --set for a second try of a run that blew up, or none. A blow-up repeats to the bit from
+// the same checkpoint: the second try takes a smaller step, which the restart writes into the
+// run's case.toml, so a later resume keeps it (the 3 sigma0 study run went on this way with
+// 0.3 -> 0.2). Only where the fluid's CFL number tripped the check (a smaller step does not
+// help the DEM's overlaps), and not where the study sets solver.cfl itself: its --set would
+// undo the change on the next resume, or the run would not be the one it names.
+std::optional<std::string> retryWithSmallerStep(const StudyRun& run,
+                                                const std::filesystem::path& dir) {
+    const auto cfl = runCfl(dir);
+    if (!cfl || lastBlowUp(dir / "log.txt").find("(CFL ") == std::string::npos) return std::nullopt;
+    const auto sets = run.overrides();
+    if (std::any_of(sets.begin(), sets.end(),
+                    [](const auto& s) { return s.rfind("solver.cfl=", 0) == 0; })) {
+        fmt::print("\nrun {} blew up on the CFL check; not tried again, as the study sets "
+                   "solver.cfl itself\n",
+                   run.name);
+        return std::nullopt;
+    }
+    return fmt::format("solver.cfl={:.6g}", *cfl * 2.0 / 3.0);
+}
+
 pid_t spawn(const std::filesystem::path& exe, const std::vector<std::string>& args,
             const std::filesystem::path& log) {
     const pid_t pid = fork();
@@ -363,19 +384,22 @@ int runSweep(const Study& st, const SweepOptions& o) {
     std::map<pid_t, std::size_t> running;
     std::set<std::size_t> retried; // runs given their second try in this sweep
     std::size_t next = 0, finished = 0, failed = 0;
+    auto noProcess = [&](std::size_t index, const char* what) {
+        ++finished, ++failed;
+        shares[shareOf[index]].now = 1;
+        fmt::print("\nrun {} failed: no process could be started for {}\n", st.runs[index].name,
+                   what);
+    };
     while (next < todo.size() || !running.empty()) {
         while (next < todo.size() && int(running.size()) < jobs) {
             const auto& run = st.runs[todo[next]];
             const auto rd = o.outputDir / run.name;
             std::filesystem::create_directories(rd);
             const pid_t pid = spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt");
-            if (pid > 0) {
+            if (pid > 0)
                 running[pid] = todo[next];
-            } else { // no process to run it in: counted as failed, the others go on
-                ++finished, ++failed;
-                shares[shareOf[todo[next]]].now = 1;
-                fmt::print("\nrun {} failed: no process could be started for it\n", run.name);
-            }
+            else // counted as failed; the others go on
+                noProcess(todo[next], "it");
             ++next;
         }
         if (running.empty()) continue; // every start failed: on to the next runs, if any
@@ -404,46 +428,25 @@ int runSweep(const Study& st, const SweepOptions& o) {
             WIFEXITED(status) && WEXITSTATUS(status) == 0 && runFinished(o.outputDir / run.name);
         const auto rd = o.outputDir / run.name;
         if (!ok && o.retryBlowUps && WIFEXITED(status) && WEXITSTATUS(status) == kBlowUpStatus &&
-            !retried.count(it->second)) {
-            // A blow-up repeats to the bit from the same checkpoint: the second try takes a
-            // smaller step, which the restart writes into the run's case.toml, so a later
-            // resume keeps it (the 3 sigma0 study run went on this way with 0.3 -> 0.2). Only
-            // where the fluid's CFL number tripped the check (a smaller step does not help the
-            // DEM's overlaps), and not where the study sets solver.cfl itself: its --set would
-            // undo the change on the next resume, or the run would not be the one it names.
-            const auto cfl = runCfl(rd);
-            const auto sets = run.overrides();
-            const bool studySetsCfl = std::any_of(sets.begin(), sets.end(), [](const auto& s) {
-                return s.rfind("solver.cfl=", 0) == 0;
-            });
-            const bool cflBlowUp = lastBlowUp(rd / "log.txt").find("(CFL ") != std::string::npos;
-            if (cfl && cflBlowUp && studySetsCfl)
-                fmt::print("\nrun {} blew up on the CFL check; not tried again, as the study sets "
-                           "solver.cfl itself\n",
-                           run.name);
-            if (cfl && cflBlowUp && !studySetsCfl) {
-                const std::string set = fmt::format("solver.cfl={:.6g}", *cfl * 2.0 / 3.0);
+            !retried.count(it->second))
+            if (const auto set = retryWithSmallerStep(run, rd)) {
                 auto args = runArguments(st, run, rd, threads);
-                args.push_back("--set"), args.push_back(set);
+                args.push_back("--set"), args.push_back(*set);
                 fmt::print("\nrun {} blew up (see {}); trying it once more from {} with {}\n",
                            run.name, (rd / "log.txt").string(),
                            std::filesystem::exists(rd / "checkpoint.bin") ? "its last checkpoint"
                                                                           : "the start",
-                           set);
+                           *set);
                 std::fflush(stdout);
-                retried.insert(it->second);
                 const std::size_t index = it->second;
+                retried.insert(index);
                 running.erase(it);
-                if (const pid_t again = spawn(exe, args, rd / "log.txt"); again > 0) {
+                if (const pid_t again = spawn(exe, args, rd / "log.txt"); again > 0)
                     running[again] = index;
-                    continue;
-                }
-                fmt::print("\nrun {}: no process could be started for its second try\n", run.name);
-                ++finished, ++failed;
-                shares[shareOf[index]].now = 1;
+                else
+                    noProcess(index, "its second try");
                 continue;
             }
-        }
         ++finished;
         shares[shareOf[it->second]].now = 1;
         if (!ok) {
