@@ -146,6 +146,27 @@ TEST(DryingStall, ARestartChecksAtTheSameTimesWithTheSameReference) {
     DryingStall longer(DryingStallLimits{2 * l.window, 0.1, 1e-4});
     EXPECT_EQ(longer.restore(atRow400), DryingStall::Restored::No);
     EXPECT_EQ(restored.restore({1.0, 2.0}), DryingStall::Restored::No);
+    // A state of the earlier layout, whose size was the particles' mean distance: not restored.
+    auto earlier = atRow400;
+    earlier.pop_back();
+    EXPECT_EQ(DryingStall(l).restore(earlier), DryingStall::Restored::No);
+    auto otherMeasure = atRow400;
+    otherMeasure.back() = 0;
+    EXPECT_EQ(DryingStall(l).restore(otherMeasure), DryingStall::Restored::No);
+}
+
+TEST(DryingStall, WithoutAReferenceTheNextCheckTakesOneAndTheWindowAfterIsJudged) {
+    // A restart with nothing to go by, just before a window's end: a window cut that short
+    // would look stalled (nothing changed); the check there takes the reference instead.
+    DryingStall s(kDefault);
+    const double w = kDefault.window;
+    s.restoreWithoutReference(3 * w);
+    EXPECT_FALSE(s.due(2.99 * w));
+    EXPECT_FALSE(s.check(3 * w, 0.05, 2e-4));
+    EXPECT_FALSE(s.stalled());
+    EXPECT_FALSE(s.due(3.5 * w));
+    EXPECT_TRUE(s.check(4 * w, 0.049, 2e-4)); // a whole window: stalled
+    EXPECT_NEAR(s.span(), w, 1e-15);
 }
 
 TEST(DryingStall, AStalledRunRestoredWithOtherLimitsIsJudgedAgain) {

@@ -224,3 +224,35 @@ TEST(Granule, BoxClearanceIsTheNearestSideOfTheGranulesSpheres) {
     EXPECT_NEAR(o.gap, -0.5 * r, 1e-18);
     EXPECT_STREQ(o.side, "x-");
 }
+
+TEST(Granule, RadiusOfGyrationOfTheGranuleAloneIgnoresStraysAndTravel) {
+    // A shell of radius R: its centres' radius of gyration is R (about the centroid of the
+    // Fibonacci points, which lies within a hair of the centre). Strays on a wall far away.
+    const double R = 150e-6;
+    auto x = shell(R, 1.9 * r);
+    const std::size_t granule = x.size();
+    for (int k = 0; k < 20; ++k) x.push_back({1.2e-3, 3 * r * k, 0}); // apart: no contacts
+    const std::vector<double> rad(x.size(), r);
+    const double rg = granuleRadiusOfGyration(x, rad);
+    EXPECT_NEAR(rg, R, 1e-6 * R);
+    EXPECT_EQ(rg, measureGranule(x, rad).radiusOfGyration);
+    // The granule travels 0.4 mm towards the strays: its size stays, to round-off; that of all
+    // the particles about their centroid does not.
+    auto moved = x;
+    for (std::size_t i = 0; i < granule; ++i) moved[i] += Vec3(0.4e-3, 0.1e-3, 0);
+    EXPECT_NEAR(granuleRadiusOfGyration(moved, rad), rg, 1e-12 * rg);
+    auto allAbout = [](const std::vector<Vec3>& p) {
+        Vec3 c;
+        for (const auto& q : p) c += q / double(p.size());
+        double s = 0;
+        for (const auto& q : p) s += norm2(q - c);
+        return std::sqrt(s / double(p.size()));
+    };
+    EXPECT_GT(std::abs(allAbout(moved) - allAbout(x)), 0.05 * allAbout(x));
+    // A shrinking granule: the measure follows it.
+    auto shrunk = x;
+    for (std::size_t i = 0; i < granule; ++i) shrunk[i] = 0.99 * shrunk[i];
+    const std::vector<double> smaller(x.size(), 0.99 * r); // the same contacts
+    EXPECT_NEAR(granuleRadiusOfGyration(shrunk, smaller), 0.99 * rg, 1e-9 * rg);
+    EXPECT_EQ(granuleRadiusOfGyration({}, {}), 0.0);
+}

@@ -58,6 +58,28 @@ void forEachContact(const std::vector<Vec3>& x, const std::vector<double>& r, F&
     }
 }
 
+// Of spheres of one density: weighted by r³.
+Vec3 centreOfMass(const std::vector<Vec3>& x, const std::vector<double>& r) {
+    Vec3 c;
+    double mass = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double w = r[i] * r[i] * r[i];
+        c += w * x[i];
+        mass += w;
+    }
+    return c / mass;
+}
+
+// Of the centres, each counted once.
+double radiusOfGyration(const std::vector<Vec3>& x, const Vec3& centre) {
+    double rg2 = 0;
+    for (const auto& p : x) {
+        const double s = norm(p - centre);
+        rg2 += s * s;
+    }
+    return std::sqrt(rg2 / double(x.size()));
+}
+
 } // namespace
 
 double lensVolume(double a, double b, double d) {
@@ -97,6 +119,14 @@ std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x,
     return out;
 }
 
+double granuleRadiusOfGyration(const std::vector<Vec3>& xAll, const std::vector<double>& rAll) {
+    if (xAll.empty()) return 0.0;
+    std::vector<Vec3> x;
+    std::vector<double> r;
+    for (auto i : largestCluster(xAll, rAll)) x.push_back(xAll[i]), r.push_back(rAll[i]);
+    return radiusOfGyration(x, centreOfMass(x, r));
+}
+
 double unionVolume(const std::vector<Vec3>& x, const std::vector<double>& r) {
     double v = 0.0;
     for (double ri : r) v += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
@@ -116,25 +146,16 @@ GranuleMeasures measureGranule(const std::vector<Vec3>& xAll, const std::vector<
     m.granule = x.size();
     m.strays = m.particles - m.granule;
 
-    double mass = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        const double w = r[i] * r[i] * r[i];
-        m.centreOfMass += w * x[i];
-        mass += w;
-    }
-    m.centreOfMass = m.centreOfMass / mass;
-    double rg2 = 0;
+    m.centreOfMass = centreOfMass(x, r);
+    m.radiusOfGyration = radiusOfGyration(x, m.centreOfMass);
     m.lower = m.upper = x[0];
     for (std::size_t i = 0; i < x.size(); ++i) {
         for (int d = 0; d < 3; ++d) {
             m.lower[d] = std::min(m.lower[d], x[i][d] - r[i]);
             m.upper[d] = std::max(m.upper[d], x[i][d] + r[i]);
         }
-        const double s = norm(x[i] - m.centreOfMass);
-        m.outerRadius = std::max(m.outerRadius, s + r[i]);
-        rg2 += s * s;
+        m.outerRadius = std::max(m.outerRadius, norm(x[i] - m.centreOfMass) + r[i]);
     }
-    m.radiusOfGyration = std::sqrt(rg2 / double(x.size()));
 
     long contacts = 0;
     double lensInside = 0;

@@ -13,6 +13,11 @@ namespace granula {
 // Indices of the largest set of particles connected by contacts (d <= r_i + r_j).
 std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x, const std::vector<double>& r);
 
+// The largest cluster's radius of gyration about its own centre of mass, as measureGranule
+// gives it, and nothing else: cheap enough for every row of a run's history. Neither the strays
+// nor the granule's travel through the box move it.
+double granuleRadiusOfGyration(const std::vector<Vec3>& x, const std::vector<double>& r);
+
 // Volume of the union of the spheres: the sum of their volumes minus the lens of every
 // overlapping pair (triple overlaps are neglected: they need overlaps beyond ~r/3 around one
 // particle, far beyond what the contact law produces).

@@ -153,7 +153,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "momentum_z",
                                               "fluid_steps",
                                               "dem_steps",
-                                              "fluid_dt_stable"};
+                                              "fluid_dt_stable",
+                                              "granule_radius_of_gyration"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     // Wall time of the whole run: a restart adds its own to what the checkpoint recorded.
@@ -199,17 +200,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 // come, against the window before.
                 const auto ends = stall.windowEndsUpTo(t);
                 const auto file = o.outputDir / "history.csv";
-                const std::vector<std::string> cols = {"liquid_left", "mean_distance"};
+                const std::vector<std::string> cols = {"liquid_left", "granule_radius_of_gyration"};
                 auto row = historyRowIn(file, cols, ends.back(), t);
                 double next = ends.back() + stall.limits().window;
                 if (!row && ends.size() > 1) {
                     next = ends.back();
                     row = historyRowIn(file, cols, ends[ends.size() - 2], t);
                 }
-                if (row)
+                // A history of an earlier version has no granule size (nan): nothing to go by.
+                if (row && std::isfinite((*row)[1]) && std::isfinite((*row)[2]))
                     stall.restoreFromHistory(next, (*row)[0], (*row)[1], (*row)[2]);
-                else // no history to go by: the window starts at the restart
-                    stall.restoreFromHistory(next, t, run.liquidLeft(), run.meanDistanceToCentre());
+                else
+                    stall.restoreWithoutReference(next);
             } else if (how == DryingStall::Restored::NewLimits) {
                 fmt::print("note: the stall limits changed: the drying is judged by them at the "
                            "next check\n");
@@ -335,7 +337,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      m.z,
                      double(fluid.steps()),
                      double(dem.steps()),
-                     fluid.stableTimeStep()});
+                     fluid.stableTimeStep(),
+                     run.granuleRadiusOfGyration()});
         if (budget) {
             const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();
@@ -408,7 +411,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         dem.recordNextForces();
         dem.computeForces();
         record(true);
-        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.meanDistanceToCentre());
+        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.granuleRadiusOfGyration());
     }
     installStopHandler();
     Progress progress(endTime);
@@ -448,7 +451,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
         // On the history's rows: a step that ends the run so records its own forces' diagnostics.
         if (hist && stall.due(fluid.time()))
-            stall.check(fluid.time(), run.liquidLeft(), run.meanDistanceToCentre());
+            stall.check(fluid.time(), run.liquidLeft(), run.granuleRadiusOfGyration());
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
@@ -486,7 +489,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         fmt::print(
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
-            "the particles' mean distance to their centre moved by {:.2g} of itself "
+            "the granule's radius of gyration moved by {:.2g} of itself "
             "(below drying.stall_shrinkage = {:g}). The paper's evaporation removes liquid "
             "only where its surface is convex (MODEL.md eq. 12): liquid left as a concave "
             "film in the particle network does not dry. The granule is measured as it stands; "

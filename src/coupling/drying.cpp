@@ -1,5 +1,6 @@
 #include "coupling/drying.hpp"
 
+#include "analysis/granule.hpp"
 #include "coupling/grid_transfer.hpp"
 
 #include <algorithm>
@@ -246,6 +247,10 @@ double DryingRun::meanDistanceToCentre() const {
     double d = 0;
     for (const auto& p : x) d += norm(p - centre);
     return x.empty() ? 0.0 : d / double(x.size());
+}
+
+double DryingRun::granuleRadiusOfGyration() const {
+    return granula::granuleRadiusOfGyration(dem_->particles().position, dem_->particles().radius);
 }
 
 } // namespace granula

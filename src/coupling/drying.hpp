@@ -58,6 +58,9 @@ class DryingRun {
     double initialLiquidVolume() const { return initialVolume_; }
     double liquidLeft() const { return fluid_->liquidVolume() / initialVolume_; }
     double meanDistanceToCentre() const;
+    // The largest contact cluster's radius of gyration (MODEL.md §5): the granule's size, which
+    // neither the strays nor the granule's travel through the box change.
+    double granuleRadiusOfGyration() const;
     // Momentum balance of the last step: the particles' coupling force summed over particles
     // and averaged over the sub-steps, and the force density handed to the fluid summed over
     // the grid (times the cell volume). They are equal and opposite. With the drag on, both

@@ -15,8 +15,8 @@ void declareDryingKeys(Schema& s) {
     s.real("drying.stall_window", "",
            "the run ends as stalled when, over a window of this fraction of the d2-law drying "
            "time, the liquid left fell by less than drying.stall_liquid_loss of itself and the "
-           "particles' mean distance to their centre moved by less than drying.stall_shrinkage "
-           "of itself (0: run on to the end time; else at least 0.01)")
+           "granule's radius of gyration (its largest contact cluster's) moved by less than "
+           "drying.stall_shrinkage of itself (0: run on to the end time; else at least 0.01)")
         .range(0.0, 10.0)
         .defaultsTo(0.2);
     s.real("drying.stall_liquid_loss", "",
@@ -25,8 +25,8 @@ void declareDryingKeys(Schema& s) {
         .range(0.0, 1.0, true, false)
         .defaultsTo(0.1);
     s.real("drying.stall_shrinkage", "",
-           "a window in which the particles' mean distance to their centre moves by less than "
-           "this fraction of itself may be stalled")
+           "a window in which the granule's radius of gyration moves by less than this "
+           "fraction of itself may be stalled")
         .range(0.0, 1.0, true, false)
         .defaultsTo(1e-4);
     s.text("coupling.reaction_weights",

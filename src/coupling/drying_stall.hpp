@@ -6,7 +6,10 @@
 // particles no longer move. A run that waited for it to dry would spend hours on a granule
 // that no longer changes. The check compares the run at the ends of fixed windows of simulated
 // time (multiples of the window from t = 0, summed as a run from the start sums them, so a
-// restart checks at the same times).
+// restart checks at the same times). The granule's size is its radius of gyration, of the
+// largest contact cluster about its own centre: a granule that travels through the box and
+// leaves strays on the walls (the study's 3σ0 runs) keeps it, where the particles' mean
+// distance to the centroid of them all grows.
 #include <cmath>
 #include <vector>
 
@@ -15,7 +18,7 @@ namespace granula {
 struct DryingStallLimits {
     double window = 0;       // s of simulated time; 0: never stalls
     double liquidLoss = 0.1; // stalled when less than this fraction of the liquid left goes ...
-    double shrinkage = 1e-4; // ... and the mean distance to the centre moves less than this
+    double shrinkage = 1e-4; // ... and the granule's radius of gyration moves less than this
 };
 
 // The smallest fraction of its liquid a drop drying by the d²-law loses over a window of
@@ -34,16 +37,16 @@ class DryingStall {
     bool due(double t) const { return enabled() && t >= nextCheck_ * (1 - 1e-12); }
     // At the end of a window (and once at the start of the run, for the first window's
     // start): has the run stalled since the last check? Then the next window starts at t.
-    bool check(double t, double liquidLeft, double meanDistance) {
+    bool check(double t, double liquidLeft, double granuleSize) {
         if (!enabled()) return false;
         stalled_ = hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_ &&
-                   std::abs(meanDistance - refDistance_) < limits_.shrinkage * refDistance_;
+                   std::abs(granuleSize - refSize_) < limits_.shrinkage * refSize_;
         if (stalled_) {
             lossFraction_ = (refLiquid_ - liquidLeft) / refLiquid_;
-            shrinkageFraction_ = std::abs(meanDistance - refDistance_) / refDistance_;
+            shrinkageFraction_ = std::abs(granuleSize - refSize_) / refSize_;
             span_ = t - refTime_;
         }
-        refTime_ = t, refLiquid_ = liquidLeft, refDistance_ = meanDistance, hasReference_ = true;
+        refTime_ = t, refLiquid_ = liquidLeft, refSize_ = granuleSize, hasReference_ = true;
         advancePast(t);
         return stalled_;
     }
@@ -54,22 +57,29 @@ class DryingStall {
     double span() const { return span_; }
     const DryingStallLimits& limits() const { return limits_; }
 
+    // What the size is, in the state: 1, the granule's radius of gyration. (A state of 12
+    // numbers, without it, was of the particles' mean distance to their centre: a restart from
+    // it takes its reference again.)
+    static constexpr double kSizeMeasure = 1;
     // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
     // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
     // restarted with the check on and the same limits ends at once, as a dry one does.
     std::vector<double> state() const {
         return {limits_.window,     limits_.liquidLoss, limits_.shrinkage,  nextCheck_,
-                refTime_,           refLiquid_,         refDistance_,       hasReference_ ? 1. : 0.,
-                stalled_ ? 1. : 0., lossFraction_,      shrinkageFraction_, span_};
+                refTime_,           refLiquid_,         refSize_,           hasReference_ ? 1. : 0.,
+                stalled_ ? 1. : 0., lossFraction_,      shrinkageFraction_, span_,
+                kSizeMeasure};
     }
     enum class Restored { Exactly, NewLimits, No };
     // Exactly: as the checkpoint left it. NewLimits: the same windows, the stall judged again
-    // at the next check by the new liquid and shrinkage limits. No: another window (or no
-    // state): the caller restores from the run's history (restoreFromHistory).
+    // at the next check by the new liquid and shrinkage limits. No: another window, another
+    // measure of the size (or no state): the caller restores from the run's history
+    // (restoreFromHistory).
     Restored restore(const std::vector<double>& s) {
-        if (!enabled() || s.size() != 12 || s[0] != limits_.window || !(s[3] > 0))
+        if (!enabled() || s.size() != 13 || s[12] != kSizeMeasure || s[0] != limits_.window ||
+            !(s[3] > 0))
             return Restored::No;
-        nextCheck_ = s[3], refTime_ = s[4], refLiquid_ = s[5], refDistance_ = s[6];
+        nextCheck_ = s[3], refTime_ = s[4], refLiquid_ = s[5], refSize_ = s[6];
         hasReference_ = s[7] != 0;
         const bool same = s[1] == limits_.liquidLoss && s[2] == limits_.shrinkage;
         stalled_ = same && s[8] != 0;
@@ -86,10 +96,14 @@ class DryingStall {
     }
     // A restart without the state: the next check, and the run at the last check before it
     // (the history's row there).
-    void restoreFromHistory(double nextCheck, double refTime, double refLiquid,
-                            double refDistance) {
+    void restoreFromHistory(double nextCheck, double refTime, double refLiquid, double refSize) {
         nextCheck_ = nextCheck, refTime_ = refTime, refLiquid_ = refLiquid;
-        refDistance_ = refDistance, hasReference_ = true, stalled_ = false;
+        refSize_ = refSize, hasReference_ = true, stalled_ = false;
+    }
+    // A restart with no reference to go by: the next check takes it, and the window after that
+    // is the first judged. (A reference taken at the restart would judge a window cut short.)
+    void restoreWithoutReference(double nextCheck) {
+        nextCheck_ = nextCheck, hasReference_ = false, stalled_ = false;
     }
 
   private:
@@ -99,7 +113,7 @@ class DryingStall {
     }
     DryingStallLimits limits_;
     double nextCheck_ = 0;
-    double refTime_ = 0, refLiquid_ = 0, refDistance_ = 0;
+    double refTime_ = 0, refLiquid_ = 0, refSize_ = 0;
     bool hasReference_ = false, stalled_ = false;
     double lossFraction_ = 0, shrinkageFraction_ = 0, span_ = 0;
 };

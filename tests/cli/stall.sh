@@ -3,7 +3,7 @@
 # across a restart, from a checkpoint that kept them or from the run's history; a sweep reports
 # such a run as stalled. The tiny drop does not stall by the default limits: its windows of 0.1
 # of the drying time lose 15-77 % of the liquid left. Looser limits make it stall: with a
-# shrinkage of 0.002 the particles' mean distance moves by 0.4 % to 4 % a window until t = 1.6
+# shrinkage of 0.002 the granule's radius of gyration moves by 0.6 % to 4 % a window until t = 1.6
 # ms, by 0.04 % in the window that ends there.
 set -euo pipefail
 granula=$1; src=$2; out=$(mktemp -d)
@@ -53,6 +53,14 @@ if grep -q '"stalled"' "$out/old/granule.json"; then echo "stalled written with 
 "$granula" run "$out/old/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/olog.txt"
 grep -q "^stalled at t = 1.6000e-03 s" "$out/olog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/old/history.csv")
+# A run of an earlier version, whose history has no granule size and whose checkpoint kept no
+# state: the next check takes the reference, and the run stalls where the straight one did.
+"$granula" run "$c" -o "$out/older" --threads 2 --set drying.stall_window=0 --set simulation.end_time=5e-4 > /dev/null
+cut -d, -f1-26 "$out/older/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/older/history.csv"
+"$granula" run "$out/older/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/elog.txt"
+grep -q "^stalled at t = 1.6000e-03 s" "$out/elog.txt"
+grep -q ",nan$" "$out/older/history.csv"
+diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/older/history.csv")
 # A stalled run restarted as it is ends at once; with other limits it is judged again at the
 # next check; with the check off it dries.
 cp -r "$out/straight" "$out/stricter"
