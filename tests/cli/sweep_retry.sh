@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A sweep tries a run that blew up once more, from its last checkpoint, with solver.cfl at 2/3
-# of its value (written into the run's case.toml, so a later resume keeps it); a run that blows
-# up again is reported failed; --no-retry leaves it at the first failure.
+# of its value (written into the run's case.toml, so a later resume keeps it), or from the start
+# where it has none; a run that blows up again is reported failed; --no-retry leaves it at the
+# first failure.
 set -euo pipefail
 granula=$1; src=$2; out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -50,4 +51,32 @@ set +e
 set -e
 if grep -q "trying it once more" "$out/nlog.txt"; then echo "--no-retry retried"; exit 1; fi
 test "$(grep -c "blow-up at fluid step" "$out/n/cohesion_wet-75000.0/log.txt")" -eq 1
+# From a checkpoint: a run that stopped at t = 3e-4 (its granule.json gone, as after an
+# interrupt) and whose case was made to blow up from there. The sweep resumes it from the
+# checkpoint, and the second try starts from that checkpoint again, with the smaller step.
+sed -e 's/^end_time = 0.02/end_time = 3e-4/' "$src/tests/cases/tiny_drop.toml" > "$out/light.toml"
+cat > "$out/resumed.toml" <<'TOML'
+[study]
+base = "light.toml"
+[[rows]]
+"particles.cohesion_wet" = 75e3
+TOML
+"$granula" sweep "$out/resumed.toml" -o "$out/c" --threads 1 > /dev/null
+run="$out/c/cohesion_wet-75000.0"
+test -f "$run/checkpoint.bin" && rm "$run/granule.json"
+# The restart keeps the run's case.toml: the later end time and the gravity go there.
+sed -i -e 's/^end_time = 0.0003 /end_time = 0.02 /' \
+  -e '/^\[fluid\]$/,/^\[/s/^gravity = \[0.0, 0.0, 0.0\]/gravity = [0.0, 0.0, -1e7]/' "$run/case.toml"
+grep -q "^gravity = \[0.0, 0.0, -1e7\]" "$run/case.toml" && grep -q "^end_time = 0.02 " "$run/case.toml"
+set +e
+"$granula" sweep "$out/resumed.toml" -o "$out/c" --threads 1 > "$out/clog.txt" 2>&1
+rc=$?
+set -e
+test "$rc" -ne 0 || { echo "a sweep with a failed run returned 0"; exit 1; }
+grep -q "run cohesion_wet-75000.0 blew up (see $run/log.txt); trying it once more from its last checkpoint with solver.cfl=0.2$" "$out/clog.txt" ||
+  { cat "$out/clog.txt"; exit 1; }
+grep -q "run cohesion_wet-75000.0 failed" "$out/clog.txt"
+test "$(grep -c "^restarted from $run/checkpoint.bin at t = 3.000000e-04 s" "$run/log.txt")" -eq 2
+test "$(grep -c "blow-up at fluid step" "$run/log.txt")" -eq 2
+grep -Eq "^cfl = 0.2( |$)" "$run/case.toml" || { grep -n "cfl" "$run/case.toml"; exit 1; }
 echo "sweep retry ok"
