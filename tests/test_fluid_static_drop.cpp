@@ -466,3 +466,30 @@ TEST(FluidBlowUp, FastestFaceAndNonFiniteSpeedsAreFound) {
     s.alphaMutable()[g.index(1, 2, 3)] = std::numeric_limits<double>::infinity();
     EXPECT_NE(describeNonFiniteAlpha(s).find("cell (1, 2, 3)"), std::string::npos);
 }
+
+TEST(FluidDiagnostics, LiquidOnTheWallsIsThatOfTheCellsTouchingAWall) {
+    // A drop in the middle, and a film one cell thick with α = 0.3 along the x− side (no-slip)
+    // and along the y+ side: only the film counts, each cell of the edge they share once.
+    // With x periodic the x− film lies inside the flow, except where it meets the other walls.
+    Grid g;
+    g.nx = g.ny = g.nz = 10;
+    g.dx = 1e-5;
+    for (const bool periodicX : {false, true}) {
+        FluidOptions o;
+        if (periodicX) o.boundaries[0] = o.boundaries[1] = BoundaryKind::Periodic;
+        FluidSolver s(g, FluidProperties{}, o);
+        s.setSphere({5e-5, 5e-5, 5e-5}, 2.2e-5, 8);
+        const double drop = s.liquidVolume();
+        EXPECT_EQ(s.liquidVolumeOnWalls(), 0.0);
+        auto& a = s.alphaMutable();
+        for (int k = 0; k < 10; ++k)
+            for (int j = 0; j < 10; ++j) a[g.index(0, j, k)] = 0.3, a[g.index(j, 9, k)] = 0.3;
+        const double cell = g.cellVolume();
+        const double xFilm = 0.3 * 100 * cell, yFilm = 0.3 * 100 * cell, shared = 0.3 * 10 * cell;
+        EXPECT_NEAR(s.liquidVolume(), drop + xFilm + yFilm - shared, 1e-12 * drop);
+        // In periodic x the y+ film still lies on a wall, and of the x− film the 36 cells along
+        // the y and z walls, 10 of them the y+ film's.
+        const double expect = periodicX ? yFilm + 0.3 * 26 * cell : xFilm + yFilm - shared;
+        EXPECT_NEAR(s.liquidVolumeOnWalls(), expect, 1e-12 * expect) << periodicX;
+    }
+}

@@ -235,20 +235,15 @@ TEST(Granule, RadiusOfGyrationOfTheGranuleAloneIgnoresStraysAndTravel) {
     const std::vector<double> rad(x.size(), r);
     const double rg = granuleRadiusOfGyration(x, rad);
     EXPECT_NEAR(rg, R, 1e-6 * R);
-    EXPECT_EQ(rg, measureGranule(x, rad).radiusOfGyration);
-    // The granule travels 0.4 mm towards the strays: its size stays, to round-off; that of all
-    // the particles about their centroid does not.
+    Vec3 c; // equal radii: the centroid of the shell's centres
+    for (std::size_t i = 0; i < granule; ++i) c += x[i] / double(granule);
+    double s2 = 0;
+    for (std::size_t i = 0; i < granule; ++i) s2 += norm2(x[i] - c);
+    EXPECT_NEAR(rg, std::sqrt(s2 / double(granule)), 1e-12 * R);
+    // The granule travels 0.4 mm towards the strays: its size stays, to round-off.
     auto moved = x;
     for (std::size_t i = 0; i < granule; ++i) moved[i] += Vec3(0.4e-3, 0.1e-3, 0);
     EXPECT_NEAR(granuleRadiusOfGyration(moved, rad), rg, 1e-12 * rg);
-    auto allAbout = [](const std::vector<Vec3>& p) {
-        Vec3 c;
-        for (const auto& q : p) c += q / double(p.size());
-        double s = 0;
-        for (const auto& q : p) s += norm2(q - c);
-        return std::sqrt(s / double(p.size()));
-    };
-    EXPECT_GT(std::abs(allAbout(moved) - allAbout(x)), 0.05 * allAbout(x));
     // A shrinking granule: the measure follows it.
     auto shrunk = x;
     for (std::size_t i = 0; i < granule; ++i) shrunk[i] = 0.99 * shrunk[i];

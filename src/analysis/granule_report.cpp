@@ -33,6 +33,8 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
         j << fmt::format("  \"centre_of_mass\": [{:.6g}, {:.6g}, {:.6g}],\n", m.centreOfMass.x,
                          m.centreOfMass.y, m.centreOfMass.z);
         if (facts.liquidLeft) j << fmt::format("  \"liquid_left\": {:.6g},\n", *facts.liquidLeft);
+        if (facts.liquidOnWalls)
+            j << fmt::format("  \"liquid_on_walls\": {:.6g},\n", *facts.liquidOnWalls);
         if (facts.dry) j << fmt::format("  \"dry\": {},\n", *facts.dry ? 1 : 0);
         if (facts.stalled) j << fmt::format("  \"stalled\": {},\n", *facts.stalled ? 1 : 0);
         if (facts.box && m.granule) {

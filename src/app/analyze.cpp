@@ -147,6 +147,10 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         facts.simulatedTime = *t;
         facts.liquidLeft = historyValueAt(dir / "history.csv", "liquid_left", *t);
         if (facts.liquidLeft && endLiquid) facts.dry = *facts.liquidLeft < *endLiquid;
+        // nan in a history continued from a version that did not write it
+        facts.liquidOnWalls = historyValueAt(dir / "history.csv", "liquid_on_walls", *t);
+        if (facts.liquidOnWalls && !std::isfinite(*facts.liquidOnWalls))
+            facts.liquidOnWalls.reset();
     }
     // For its last snapshot, what the run itself recorded stands where nothing else says it
     // (a case.toml this version cannot read: then no end_liquid_fraction, so no "dry"), and the
@@ -164,6 +168,7 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         };
         if (const auto w = number("wall_time")) facts.wallTime = *w;
         if (!facts.liquidLeft) facts.liquidLeft = number("liquid_left");
+        if (!facts.liquidOnWalls) facts.liquidOnWalls = number("liquid_on_walls");
         if (!facts.dry)
             if (const auto d = number("dry")) facts.dry = *d != 0.0;
         if (facts.simulatedTime == 0)

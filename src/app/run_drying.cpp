@@ -154,7 +154,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "fluid_steps",
                                               "dem_steps",
                                               "fluid_dt_stable",
-                                              "granule_radius_of_gyration"};
+                                              "granule_radius_of_gyration",
+                                              "liquid_on_walls"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     // Wall time of the whole run: a restart adds its own to what the checkpoint recorded.
@@ -199,19 +200,20 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 // its window's end. Where that row is not written yet, the check is still to
                 // come, against the window before.
                 const auto ends = stall.windowEndsUpTo(t);
+                const double w = stall.limits().window;
                 const auto file = o.outputDir / "history.csv";
-                const std::vector<std::string> cols = {"liquid_left", "granule_radius_of_gyration"};
-                auto row = historyRowIn(file, cols, ends.back(), t);
-                double next = ends.back() + stall.limits().window;
-                if (!row && ends.size() > 1) {
-                    next = ends.back();
-                    row = historyRowIn(file, cols, ends[ends.size() - 2], t);
-                }
-                // A history of an earlier version has no granule size (nan): nothing to go by.
+                const bool pending =
+                    ends.size() > 1 && !historyRowIn(file, {"liquid_left"}, ends.back(), t);
+                const auto row = historyRowIn(file, {"liquid_left", "granule_radius_of_gyration"},
+                                              pending ? ends[ends.size() - 2] : ends.back(), t);
+                // No history, or one of a version that did not record the granule's size (no
+                // such column, or nan up to where a later version continued it): nothing to
+                // go by. The first window end after the restart takes the reference.
                 if (row && std::isfinite((*row)[1]) && std::isfinite((*row)[2]))
-                    stall.restoreFromHistory(next, (*row)[0], (*row)[1], (*row)[2]);
+                    stall.restoreFromHistory(pending ? ends.back() : ends.back() + w, (*row)[0],
+                                             (*row)[1], (*row)[2]);
                 else
-                    stall.restoreWithoutReference(next);
+                    stall.restoreWithoutReference(ends.back() + w);
             } else if (how == DryingStall::Restored::NewLimits) {
                 fmt::print("note: the stall limits changed: the drying is judged by them at the "
                            "next check\n");
@@ -338,7 +340,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      double(fluid.steps()),
                      double(dem.steps()),
                      fluid.stableTimeStep(),
-                     run.granuleRadiusOfGyration()});
+                     run.granuleRadiusOfGyration(),
+                     run.liquidOnWalls()});
         if (budget) {
             const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();
@@ -490,13 +493,16 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
             "the granule's radius of gyration moved by {:.2g} of itself "
-            "(below drying.stall_shrinkage = {:g}). The paper's evaporation removes liquid "
-            "only where its surface is convex (MODEL.md eq. 12): liquid left as a concave "
-            "film in the particle network does not dry. The granule is measured as it stands; "
-            "granula run {}/case.toml --restart --set drying.stall_window=0 goes on to the end "
-            "time.\n",
+            "(below drying.stall_shrinkage = {:g}). {:.0f} % of the liquid left lies in the "
+            "cells along the box's walls. The paper's evaporation removes liquid only where its "
+            "surface is convex (MODEL.md eq. 12): a film on a wall, where the drop met it, or a "
+            "concave film in the particle network does not dry. The granule is measured as it "
+            "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
+            "the end time.\n",
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
-            stall.shrinkageFraction(), stall.limits().shrinkage, o.outputDir.string());
+            stall.shrinkageFraction(), stall.limits().shrinkage,
+            run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
+            o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()             ? "dry"
@@ -523,7 +529,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const auto gm = writeGranuleReport(
         o.outputDir, dem.particles().position, dem.particles().radius,
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
-                 stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt});
+                 stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt,
+                 run.liquidOnWalls()});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

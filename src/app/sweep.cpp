@@ -256,8 +256,12 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         if (stalled(r)) {
             s = "stalled";
             if (const auto left = r.find("liquid_left"); left != r.end()) try {
-                    s += fmt::format(" with {:.2g} % of its liquid left",
-                                     100 * std::stod(left->second));
+                    const double l = std::stod(left->second);
+                    s += fmt::format(" with {:.2g} % of its liquid left", 100 * l);
+                    // Where that liquid is: a film on the box's walls is not the granule's.
+                    if (const auto w = r.find("liquid_on_walls"); w != r.end() && l > 0)
+                        s += fmt::format(", {:.0f} % of it on the box's walls",
+                                         100 * std::stod(w->second) / l);
                 } catch (const std::exception&) {
                 }
         }

@@ -57,6 +57,8 @@ class DryingRun {
     double time() const { return fluid_->time(); }
     double initialLiquidVolume() const { return initialVolume_; }
     double liquidLeft() const { return fluid_->liquidVolume() / initialVolume_; }
+    // The part of it in the cells along the box's walls (FluidSolver::liquidVolumeOnWalls).
+    double liquidOnWalls() const { return fluid_->liquidVolumeOnWalls() / initialVolume_; }
     double meanDistanceToCentre() const;
     // The largest contact cluster's radius of gyration (MODEL.md §5): the granule's size, which
     // neither the strays nor the granule's travel through the box change.

@@ -54,13 +54,21 @@ if grep -q '"stalled"' "$out/old/granule.json"; then echo "stalled written with 
 grep -q "^stalled at t = 1.6000e-03 s" "$out/olog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/old/history.csv")
 # A run of an earlier version, whose history has no granule size and whose checkpoint kept no
-# state: the next check takes the reference, and the run stalls where the straight one did.
-"$granula" run "$c" -o "$out/older" --threads 2 --set drying.stall_window=0 --set simulation.end_time=5e-4 > /dev/null
-cut -d, -f1-26 "$out/older/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/older/history.csv"
-"$granula" run "$out/older/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/elog.txt"
-grep -q "^stalled at t = 1.6000e-03 s" "$out/elog.txt"
-grep -q ",nan$" "$out/older/history.csv"
-diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/older/history.csv")
+# state, restarted off a window's end (the history's last row at 1.3e-3, the windows' ends at
+# multiples of 2e-4): the first window end after the restart takes the reference, and the run
+# stalls where the straight one did, over a whole window. First without the column at all, then
+# with it continued by a later run with the check off (nan up to where that run started).
+for how in absent nan; do
+  "$granula" run "$c" -o "$out/$how" --threads 2 --set drying.stall_window=0 --set simulation.end_time=1.2e-3 > /dev/null
+  cut -d, -f1-26 "$out/$how/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/$how/history.csv"
+  if [ "$how" = nan ]; then
+    "$granula" run "$out/$how/case.toml" --restart --threads 2 --set simulation.end_time=1.3e-3 > /dev/null
+    grep -q "^0.0012,.*,nan,nan$" "$out/$how/history.csv" || { tail -3 "$out/$how/history.csv"; exit 1; }
+  fi
+  "$granula" run "$out/$how/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/elog.txt"
+  grep -q "^drying stalled: over the last 0.0002 s" "$out/elog.txt" || { cat "$out/elog.txt"; exit 1; }
+  grep -q "^stalled at t = 1.6000e-03 s" "$out/elog.txt"
+done
 # A stalled run restarted as it is ends at once; with other limits it is judged again at the
 # next check; with the check off it dries.
 cp -r "$out/straight" "$out/stricter"
@@ -91,7 +99,7 @@ TOML
 "$granula" sweep "$out/study.toml" -o "$out/s" -j 2 --threads 1 > "$out/slog.txt"
 grep -q "^stall_liquid_loss-1.0,stalled," "$out/s/results.csv" || { cat "$out/s/results.csv"; exit 1; }
 grep -q "^stall_liquid_loss-0.1,done," "$out/s/results.csv"
-grep -q "| stalled with 9.7 % of its liquid left |" "$out/s/REPORT.md" || { cat "$out/s/REPORT.md"; exit 1; }
+grep -q "| stalled with 9.7 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" || { cat "$out/s/REPORT.md"; exit 1; }
 if grep -q "not dry" "$out/s/REPORT.md"; then echo "a stalled run reported as not dry"; exit 1; fi
 grep -q "(1 of them stalled: their drying stopped with liquid left" "$out/s/REPORT.md"
 # Out of range: named, with the range.
