@@ -3,16 +3,19 @@
 #include "analysis/granule_report.hpp"
 #include "app/case_types.hpp"
 #include "app/sweep.hpp"
+#include "core/grid.hpp"
 #include "io/vtk.hpp"
 #include "io/vtu_reader.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -112,6 +115,29 @@ std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv
     return found;
 }
 
+namespace {
+// The part of the liquid left that lies in the cells along the walls, from the run's fluid
+// snapshot at time t (fluid.pvd): for runs whose history does not have it.
+std::optional<double> liquidOnWallsFromFluidSnapshot(const std::filesystem::path& dir, double t,
+                                                     const std::array<bool, 3>& periodic,
+                                                     double liquidLeft) {
+    try {
+        for (const auto& [time, file] : readPvdEntries(dir / "fluid.pvd")) {
+            if (std::abs(time - t) > 1e-9 * std::abs(t)) continue;
+            const GridScalar a = readGridVtiScalar(dir / file, "alpha");
+            Grid g;
+            g.nx = a.n[0], g.ny = a.n[1], g.nz = a.n[2];
+            const double all = std::accumulate(a.values.begin(), a.values.end(), 0.0);
+            if (!(all > 0)) return 0.0;
+            return liquidLeft * sumOverWallCells(g, periodic, a.values) / all;
+        }
+    } catch (const std::exception& e) { // then not measured
+        fmt::print(stderr, "note: the liquid on the walls is not measured: {}\n", e.what());
+    }
+    return std::nullopt;
+}
+} // namespace
+
 std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
     const std::filesystem::path& dir = o.runDir;
     const auto last = lastSnapshot(dir);
@@ -131,6 +157,7 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
     const auto s = readParticlesVtu(snapshot);
     RunFacts facts;
     std::optional<double> endLiquid;
+    std::array<bool, 3> periodic{}; // the fluid's sides, where the case says (else walls)
     if (std::filesystem::exists(dir / "case.toml")) { // the run's resolved case: its box
         try {
             Schema schema;
@@ -138,6 +165,10 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
             facts.box = boxOf(c);
             if (schema.find("drying.end_liquid_fraction"))
                 endLiquid = c.real("drying.end_liquid_fraction");
+            for (int d = 0; d < 3; ++d)
+                if (const std::string key = std::string("boundary.") + "xyz"[d] + "_low";
+                    schema.find(key))
+                    periodic[d] = c.text(key) == "periodic";
         } catch (const std::exception& e) { // the box is optional: measure without it
             fmt::print(stderr, "note: {}: {}; the granule's distance to the box is not measured\n",
                        (dir / "case.toml").string(), e.what());
@@ -151,6 +182,10 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         facts.liquidOnWalls = historyValueAt(dir / "history.csv", "liquid_on_walls", *t);
         if (facts.liquidOnWalls && !std::isfinite(*facts.liquidOnWalls))
             facts.liquidOnWalls.reset();
+        // Else from the fluid snapshot of the same time, where the run wrote one.
+        if (!facts.liquidOnWalls && facts.liquidLeft)
+            facts.liquidOnWalls =
+                liquidOnWallsFromFluidSnapshot(dir, *t, periodic, *facts.liquidLeft);
     }
     // For its last snapshot, what the run itself recorded stands where nothing else says it
     // (a case.toml this version cannot read: then no end_liquid_fraction, so no "dry"), and the

@@ -5,6 +5,7 @@
 #include "core/vec3.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -26,6 +27,20 @@ struct Grid {
     Vec3 extent() const { return Vec3(nx * dx, ny * dx, nz * dx); }
     double cellVolume() const { return dx * dx * dx; }
 };
+
+// Σ v over the cells that touch a wall (a side whose axis is not periodic), each cell once:
+// where a drop that met the box leaves its film.
+inline double sumOverWallCells(const Grid& g, const std::array<bool, 3>& periodic,
+                               const std::vector<double>& v) {
+    const int n[3] = {g.nx, g.ny, g.nz};
+    auto onWall = [&](int d, int i) { return !periodic[d] && (i == 0 || i == n[d] - 1); };
+    double s = 0;
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i)
+                if (onWall(0, i) || onWall(1, j) || onWall(2, k)) s += v[g.index(i, j, k)];
+    return s;
+}
 
 // Trilinear interpolation weights from the eight cell centres around p (clamped at the
 // boundary so the field is continuous everywhere: a cell-constant value would make the

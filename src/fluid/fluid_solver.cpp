@@ -714,14 +714,7 @@ double FluidSolver::liquidVolume() const {
 }
 
 double FluidSolver::liquidVolumeOnWalls() const {
-    const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
-    auto onWall = [&](int d, int v) { return !periodic_[d] && (v == 0 || v == n[d] - 1); };
-    double s = 0;
-    for (int k = 0; k < n[2]; ++k)
-        for (int j = 0; j < n[1]; ++j)
-            for (int i = 0; i < n[0]; ++i)
-                if (onWall(0, i) || onWall(1, j) || onWall(2, k)) s += alpha_[grid_.index(i, j, k)];
-    return s * grid_.cellVolume();
+    return sumOverWallCells(grid_, periodic_, alpha_) * grid_.cellVolume();
 }
 
 Vec3 FluidSolver::momentum() const {

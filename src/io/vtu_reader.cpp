@@ -1,6 +1,7 @@
 #include "io/vtu_reader.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -66,6 +67,26 @@ ParticleSnapshot readParticlesVtu(const std::filesystem::path& file) {
     for (std::size_t i = 0; i < s.radius.size(); ++i)
         s.position.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]});
     return s;
+}
+
+GridScalar readGridVtiScalar(const std::filesystem::path& file, const std::string& name) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("cannot read " + file.string());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string xml = ss.str();
+    GridScalar g;
+    const auto at = xml.find("WholeExtent=\"");
+    int lo[3] = {0, 0, 0};
+    if (at == std::string::npos || std::sscanf(xml.c_str() + at + 13, "%d %d %d %d %d %d", &lo[0],
+                                               &g.n[0], &lo[1], &g.n[1], &lo[2], &g.n[2]) != 6)
+        throw std::runtime_error(file.string() +
+                                 ": no WholeExtent (not a granula fluid snapshot?)");
+    for (int d = 0; d < 3; ++d) g.n[d] -= lo[d];
+    g.values = array(xml, name, file);
+    if (g.values.size() != std::size_t(g.n[0]) * g.n[1] * g.n[2])
+        throw std::runtime_error(file.string() + ": array '" + name + "' does not fit the grid");
+    return g;
 }
 
 } // namespace granula

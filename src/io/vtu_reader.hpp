@@ -4,6 +4,7 @@
 #include "core/vec3.hpp"
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace granula {
@@ -14,6 +15,13 @@ struct ParticleSnapshot {
 };
 
 ParticleSnapshot readParticlesVtu(const std::filesystem::path& file);
+
+// One cell array of a fluid snapshot (.vti) granula wrote, x fastest, and the grid's cells.
+struct GridScalar {
+    int n[3] = {0, 0, 0};
+    std::vector<double> values;
+};
+GridScalar readGridVtiScalar(const std::filesystem::path& file, const std::string& name);
 std::vector<unsigned char> decodeBase64(const std::string& text);
 
 } // namespace granula
