@@ -495,8 +495,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "the granule's radius of gyration moved by {:.2g} of itself "
             "(below drying.stall_shrinkage = {:g}). {:.0f} % of the liquid left lies in the "
             "cells along the box's walls. The paper's evaporation removes liquid only where its "
-            "surface is convex (MODEL.md eq. 12): a film on a wall, where the drop met it, or a "
-            "concave film in the particle network does not dry. The granule is measured as it "
+            "surface is convex (MODEL.md eq. 12): a concave film, on a wall where the drop met "
+            "it or in the particle network, does not dry. The granule is measured as it "
             "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
             "the end time.\n",
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,

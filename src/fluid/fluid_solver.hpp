@@ -195,7 +195,8 @@ class FluidSolver {
     Vec3 momentum() const;        // kg m/s, Σ ρ_f u_f ΔV over the active faces
     Vec3 liquidCentre() const;    // m, the centroid of α
     // m³, Σ α ΔV over the cells that touch a wall (a side that is not periodic): where a drop
-    // that met the box leaves a film, which the curvature-driven evaporation cannot dry.
+    // that met the box leaves a film, which the curvature-driven evaporation does not dry where
+    // it is concave.
     double liquidVolumeOnWalls() const;
     double maxSpeed() const; // m/s, max over faces of |u_c|; non-finite if a face is (fastestFace)
     // Where maxSpeed is: the face of the largest |u_c|, or the first non-finite one. For the

@@ -31,6 +31,21 @@ sed -i '/"liquid_on_walls"/d' "$out/r/granule.json"
 from_vti=$(sed -n 's/^  "liquid_on_walls": \(.*\),$/\1/p' "$out/r/granule.json")
 python3 -c "import sys; a, b = float('$from_vti'), float('$hist_value'); sys.exit(abs(a - b) > 1e-5 * b)" ||
   { echo "from the fluid snapshot $from_vti, history $hist_value"; exit 1; }
+# A box of 12 x 15 x 18 cells, periodic along x, the drop against its x- and z- sides: only
+# the z- side is a wall. analyze reads the snapshot in the writer's axis order and takes the
+# periodic sides from case.toml: a wrong order, or x taken for a wall, changes the sum.
+"$granula" run "$c" -o "$out/p" --threads 2 --set 'domain.max=[160e-6,200e-6,240e-6]' \
+  --set boundary.x_low=periodic --set boundary.x_high=periodic \
+  --set 'drop.centre=[40e-6,100e-6,40e-6]' --set simulation.end_time=5e-4 > /dev/null
+grep -q 'WholeExtent="0 12 0 15 0 18"' "$out/p/vtk/fluid_00000.vti"
+hist_value=$(tail -1 "$out/p/history.csv" | awk -F, '{print $NF}')
+python3 -c "import sys; sys.exit(not float('$hist_value') > 0.01)" || { echo "on the z- wall: $hist_value"; exit 1; }
+cut -d, -f1-26 "$out/p/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/p/history.csv"
+sed -i '/"liquid_on_walls"/d' "$out/p/granule.json"
+"$granula" analyze "$out/p" > /dev/null 2>&1
+from_vti=$(sed -n 's/^  "liquid_on_walls": \(.*\),$/\1/p' "$out/p/granule.json")
+python3 -c "import sys; a, b = float('$from_vti'), float('$hist_value'); sys.exit(abs(a - b) > 1e-5 * b)" ||
+  { echo "periodic x: from the fluid snapshot $from_vti, history $hist_value"; exit 1; }
 # A drop clear of the walls has none.
 "$granula" run "$c" -o "$out/clear" --threads 2 --set simulation.end_time=2e-4 > /dev/null
 grep -q '"liquid_on_walls": 0,' "$out/clear/granule.json" || { cat "$out/clear/granule.json"; exit 1; }
