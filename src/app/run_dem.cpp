@@ -76,12 +76,26 @@ int runDemCase(const Case& c, const RunOptions& o) {
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     double wallBefore = 0; // a restart adds its own wall time to what the checkpoint recorded
+    // The steps count from an origin: t = 0, as a run from the start counts them (so that a
+    // restart ends on the same step, bit for bit), or the restart that changed the DEM step.
+    long originSteps = 0;
+    double originTime = 0.0;
     if (o.restart) {
         const CheckpointReader r(checkpointFile);
         restoreDem(r, dem);
         nextOut = r.value<double>("run.next_output");
         nextHist = r.value<double>("run.next_history");
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
+        if (r.has("run.origin_steps"))
+            originSteps = r.value<long>("run.origin_steps"),
+            originTime = r.value<double>("run.origin_time");
+        if (dem.dt() != s.dt) { // the case's step (dem.time_step, or the Rayleigh fraction)
+            fmt::print("note: the DEM step changes at the restart from {:.6e} s to {:.6e} s: the "
+                       "run goes on with the new one from t = {:.6e} s\n",
+                       dem.dt(), s.dt, dem.time());
+            originSteps = dem.steps(), originTime = dem.time();
+            dem.setDt(s.dt);
+        }
         snaps.resume(dem.time());
         fmt::print("restarted from {} at t = {:.6e} s, step {}\n", checkpointFile.string(),
                    dem.time(), dem.steps());
@@ -101,6 +115,8 @@ int runDemCase(const Case& c, const RunOptions& o) {
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
         w.value("run.wall_seconds", wallBefore + sessionWall());
+        w.value("run.origin_steps", originSteps);
+        w.value("run.origin_time", originTime);
         w.commit();
     };
 
@@ -150,7 +166,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
     double lastCheckpoint = 0.0;
     installStopHandler();
-    const long totalSteps = long(std::ceil(endTime / s.dt - 1e-9));
+    const long totalSteps = originSteps + long(std::ceil((endTime - originTime) / s.dt - 1e-9));
     long lastSteps = dem.steps();
     double lastWall = 0.0;
     // Where a central pull stops inside the run, the two phases are timed apart (the benchmark
@@ -165,7 +181,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
         std::filesystem::remove(o.outputDir / "granule.json"))
         fmt::print("the run goes on: its granule.json is written again when it ends\n");
     while (dem.steps() < totalSteps) {
-        const double tEnd = (dem.steps() + 1) * s.dt;
+        const double tEnd = originTime + double(dem.steps() - originSteps + 1) * s.dt;
         const bool last = dem.steps() + 1 == totalSteps;
         const bool out = tEnd >= nextOut * (1 - 1e-12) || last;
         const bool hist = tEnd >= nextHist * (1 - 1e-12) || out;

@@ -76,4 +76,18 @@ grep -q 'positions_file = "../../../data/p.data"' "$out/deep/runs/pf/case.toml"
 if msg=$("$granula" run "$src/tests/cases/tiny_drop.toml" -o "$out/split" --restart 2>&1); then
   echo "a drying case restarted a DEM run"; exit 1; fi
 grep -q 'is a "drying" case, the run in .* a "dem" one' <<<"$msg" || { echo "message: $msg"; exit 1; }
+# A restart with another DEM step goes on with it and ends on the end time (the last step
+# reaches at most one step past it), also at a later restart that keeps the new step. (The
+# steps were counted from t = 0 with the new step: this run would have ended near 1.25e-4.)
+"$granula" run "$out/c_good.toml" -o "$out/dt" --threads 2 --set simulation.end_time=5e-5 \
+  --set output.interval=2e-5 > /dev/null
+"$granula" run "$out/dt/case.toml" --restart --threads 2 --set simulation.end_time=1e-4 \
+  --set dem.time_step=5e-8 > "$out/dtlog.txt"
+grep -q "^note: the DEM step changes at the restart from 3.792730e-07 s to 5.000000e-08 s" "$out/dtlog.txt" ||
+  { cat "$out/dtlog.txt"; exit 1; }
+ends_near() { awk -F, -v T="$2" 'END { exit !($1 >= T * (1 - 1e-12) && $1 < T + 5e-8) }' "$1"; }
+ends_near "$out/dt/history.csv" 1e-4 || { tail -1 "$out/dt/history.csv"; exit 1; }
+"$granula" run "$out/dt/case.toml" --restart --threads 2 --set simulation.end_time=1.5e-4 > "$out/dtlog2.txt"
+if grep -q "DEM step changes" "$out/dtlog2.txt"; then echo "the step changed again"; exit 1; fi
+ends_near "$out/dt/history.csv" 1.5e-4 || { tail -1 "$out/dt/history.csv"; exit 1; }
 echo "restart ok"
