@@ -104,10 +104,12 @@ std::optional<double> historyValueAt(const std::filesystem::path& csv, const std
 
 std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
                                                 const std::vector<std::string>& columns, double t0,
-                                                double t1) {
+                                                double t1, double every) {
     std::optional<std::vector<double>> found;
     forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
         if (time < t0 * (1 - 1e-12) || time > t1 * (1 + 1e-12)) return true;
+        // Times are written to 10 digits.
+        if (every > 0 && std::abs(time / every - std::round(time / every)) > 1e-6) return true;
         found = std::vector<double>{time};
         found->insert(found->end(), v.begin(), v.end());
         return false;

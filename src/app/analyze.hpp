@@ -17,11 +17,13 @@ std::optional<double> snapshotTime(const std::filesystem::path& pvd,
 std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
                                      double t);
 
-// The first row of history.csv whose time lies in [t0, t1] (within 1e-12 of either end): its
-// time, then the values of `columns`; none if there is no such row or a column is absent.
+// The first row of history.csv whose time lies in [t0, t1] (within 1e-12 of either end), and,
+// where `every` > 0, on a multiple of it (the history's own times, not a row a run wrote at its
+// end time): its time, then the values of `columns`; none if there is no such row or a column
+// is absent.
 std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
                                                 const std::vector<std::string>& columns, double t0,
-                                                double t1);
+                                                double t1, double every = 0);
 
 struct AnalyzeOptions {
     std::filesystem::path runDir;

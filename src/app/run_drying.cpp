@@ -202,10 +202,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 const auto ends = stall.windowEndsUpTo(t);
                 const double w = stall.limits().window;
                 const auto file = o.outputDir / "history.csv";
-                const bool pending =
-                    ends.size() > 1 && !historyRowIn(file, {"liquid_left"}, ends.back(), t);
-                const auto row = historyRowIn(file, {"liquid_left", "granule_radius_of_gyration"},
-                                              pending ? ends[ends.size() - 2] : ends.back(), t);
+                const bool pending = ends.size() > 1 && !historyRowIn(file, {"liquid_left"},
+                                                                      ends.back(), t, histEvery);
+                const auto row =
+                    historyRowIn(file, {"liquid_left", "granule_radius_of_gyration"},
+                                 pending ? ends[ends.size() - 2] : ends.back(), t, histEvery);
                 // No history, or one of a version that did not record the granule's size (no
                 // such column, or nan up to where a later version continued it): nothing to
                 // go by. The first window end after the restart takes the reference.
@@ -439,7 +440,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         // time, or when the liquid left is within two steps' evaporation of dry.
         const bool mayEnd =
             tNext >= endTime * (1 - 1e-9) || run.liquidLeft() - 2.0 * lastLoss < endLiquid;
-        const bool hist = tNext >= nextHist * (1 - 1e-9) || mayEnd;
+        // A row on the history's own times, which every run that passes them writes; the
+        // stall check runs only there, so that a run split at any end time checks where the
+        // run in one piece does.
+        const bool onHistoryTime = tNext >= nextHist * (1 - 1e-9);
+        const bool hist = onHistoryTime || mayEnd;
         if (hist) dem.recordNextForces();
         const double leftBefore = run.liquidLeft();
         // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
@@ -453,7 +458,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
         // On the history's rows: a step that ends the run so records its own forces' diagnostics.
-        if (hist && stall.due(fluid.time()))
+        if (onHistoryTime && stall.due(fluid.time()))
             stall.check(fluid.time(), run.liquidLeft(), run.granuleRadiusOfGyration());
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;

@@ -69,6 +69,25 @@ for how in absent nan; do
   grep -q "^drying stalled: over the last 0.0002 s" "$out/elog.txt" || { cat "$out/elog.txt"; exit 1; }
   grep -q "^stalled at t = 1.6000e-03 s" "$out/elog.txt"
 done
+# Windows of 0.105 drying times (2.1e-4 s) do not end on the history's times: a check waits
+# for the next row on them. A run split at an end time between a window's end (1.26e-3) and
+# that row (1.3e-3) checks there too, not on the row its end time wrote, whether its checkpoint
+# kept the check's state or not: the stall at the same time, over the same span, as the run in
+# one piece (a check on the end time's row made it 0.00022 s). The figures themselves differ in
+# the second digit: a run to an end time is not the first part of a longer one (its last step
+# lands on the literal end time), and the particles part at round-off from there.
+odd=(--set drying.stall_window=0.105 --set drying.stall_liquid_loss=1 --set drying.stall_shrinkage=0.002)
+"$granula" run "$c" -o "$out/odd" --threads 2 "${odd[@]}" > "$out/odd.txt" 2> /dev/null
+grep -q "^drying stalled: over the last 0.0002 s" "$out/odd.txt" || { cat "$out/odd.txt"; exit 1; }
+grep -q "^stalled at t = 1.5000e-03 s" "$out/odd.txt"
+"$granula" run "$c" -o "$out/odd_state" --threads 2 "${odd[@]}" --set simulation.end_time=1.28e-3 > /dev/null 2>&1
+"$granula" run "$c" -o "$out/odd_hist" --threads 2 --set drying.stall_window=0 --set simulation.end_time=1.28e-3 > /dev/null
+"$granula" run "$out/odd_state/case.toml" --restart --threads 2 --set simulation.end_time=0.02 > "$out/odd_state.txt" 2> /dev/null
+"$granula" run "$out/odd_hist/case.toml" --restart --threads 2 "${odd[@]}" --set simulation.end_time=0.02 > "$out/odd_hist.txt" 2> /dev/null
+for r in odd_state odd_hist; do
+  grep -q "^drying stalled: over the last 0.0002 s" "$out/$r.txt" || { cat "$out/$r.txt"; exit 1; }
+  grep -q "^stalled at t = 1.5000e-03 s" "$out/$r.txt"
+done
 # A stalled run restarted as it is ends at once; with other limits it is judged again at the
 # next check; with the check off it dries.
 cp -r "$out/straight" "$out/stricter"
