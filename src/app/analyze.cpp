@@ -108,8 +108,10 @@ std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv
     std::optional<std::vector<double>> found;
     forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
         if (time < t0 * (1 - 1e-12) || time > t1 * (1 + 1e-12)) return true;
-        // Times are written to 10 digits.
-        if (every > 0 && std::abs(time / every - std::round(time / every)) > 1e-6) return true;
+        // Times are sums of the interval, written to 10 digits: within 1e-8 of themselves of a
+        // multiple (a row an end time wrote lies a step or more away).
+        if (every > 0 && std::abs(time - std::round(time / every) * every) > 1e-8 * time)
+            return true;
         found = std::vector<double>{time};
         found->insert(found->end(), v.begin(), v.end());
         return false;

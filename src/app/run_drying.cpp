@@ -441,8 +441,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         const bool mayEnd =
             tNext >= endTime * (1 - 1e-9) || run.liquidLeft() - 2.0 * lastLoss < endLiquid;
         // A row on the history's own times, which every run that passes them writes; the
-        // stall check runs only there, so that a run split at any end time checks where the
-        // run in one piece does.
+        // stall check runs only there, so that a run split at an end time between them checks
+        // where the run in one piece does. (Not quite where the end time lies within the
+        // shortest step, 0.1 of the stable one, before a history time: the restart's first step
+        // then passes that time, and its row is where the check runs.)
         const bool onHistoryTime = tNext >= nextHist * (1 - 1e-9);
         const bool hist = onHistoryTime || mayEnd;
         if (hist) dem.recordNextForces();
