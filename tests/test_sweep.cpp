@@ -69,6 +69,16 @@ TEST(SweepProgress, TheParserReadsTheLinesProgressWrites) {
     EXPECT_LT(progressFractionOf("liquid 50 % left"), 0.0); // no elapsed: not a progress line
 }
 
+// A run restarted at 71 % that has done 1 % more in 3 minutes has 29 % left: 87 minutes at that
+// pace, not the 1m13s that extrapolating the run's whole 72 % over this process's 3 minutes gives.
+TEST(Progress, EtaOfARestartedRunCountsOnlyThisProcess) {
+    EXPECT_DOUBLE_EQ(progressEta(180, 0.25), 540); // fresh: 25 % in 3 min, 9 min left
+    EXPECT_NEAR(progressEta(180, 0.72, 0.71), 180 * 0.28 / 0.01, 1e-6);
+    EXPECT_LT(progressEta(180, 0.71, 0.71), 0.0); // nothing done since the restart yet
+    EXPECT_LT(progressEta(0, 0.0), 0.0);
+    EXPECT_EQ(formatDuration(progressEta(10, 0.5, 0.6)), "--");
+}
+
 // A study weighs its runs' progress by their work: in the paper's study the capillary step
 // shrinks as sigma^-1/2, so a run at 10 sigma0 weighs about six times one at sigma0/10 (the
 // fluid's share grows tenfold, the DEM's stays), and the wet cohesion changes nothing. A DEM
@@ -103,6 +113,17 @@ TEST(SweepProgress, ResumedRunsCountWhatWasLeftOfThem) {
     EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 0}}), 0.4 / 1.4);
     EXPECT_DOUBLE_EQ(sweepFraction({{2, 0.8, 1.0}, {1, 0, 1}}), 1.0);
     EXPECT_DOUBLE_EQ(sweepFraction({}), 0.0);
+}
+
+TEST(SweepProgress, AFailedRunCountsOnlyWhatItDid) {
+    // Resumed at 39 % and failed at 40 %: what it did, not the 61 % that was left of it, and
+    // the other run's progress measures the rest. Without the flag it would count as done.
+    SweepShare failed{6, 0.39, 0.40, true}, other{1, 0, 0.5, false};
+    EXPECT_NEAR(sweepFraction({failed, other}), (0.06 + 0.5) / (0.06 + 1.0), 1e-12);
+    failed.failed = false, failed.now = 1; // the same run, finished
+    EXPECT_NEAR(sweepFraction({failed, other}), (3.66 + 0.5) / (3.66 + 1.0), 1e-12);
+    // A run that failed before it did anything weighs nothing.
+    EXPECT_DOUBLE_EQ(sweepFraction({{6, 0.39, 0.39, true}, other}), 0.5);
 }
 
 TEST(Analyze, ReadsTheSnapshotsTimeAndTheNearestHistoryRow) {

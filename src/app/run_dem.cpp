@@ -163,6 +163,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
     }
 
     Progress progress(endTime);
+    if (o.restart) progress.resumeAt(dem.time() / endTime);
     const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
     double lastCheckpoint = 0.0;
     installStopHandler();

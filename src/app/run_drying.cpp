@@ -419,6 +419,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     }
     installStopHandler();
     Progress progress(endTime);
+    // How far the run is: to its end time or to dryness, whichever is nearer.
+    auto doneFraction = [&] {
+        return std::min(
+            1.0, std::max(fluid.time() / endTime, (1.0 - run.liquidLeft()) / (1.0 - endLiquid)));
+    };
+    if (o.restart) progress.resumeAt(doneFraction());
     const double checkpointEvery = 60.0 * c.real("output.checkpoint_minutes");
     double lastCheckpoint = 0, lastWall = 0;
     long lastFluid = fluid.steps(), lastDem = dem.steps();
@@ -472,10 +478,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
         const double wall = progress.elapsed();
         if (wall - lastWall > 1.0 || dry()) {
-            const double frac =
-                std::max(fluid.time() / endTime, (1.0 - run.liquidLeft()) / (1.0 - endLiquid));
             progress.update(
-                fluid.time(), std::min(1.0, frac),
+                fluid.time(), doneFraction(),
                 fmt::format("liquid {:5.1f} %  fluid steps/s {:.3g}  DEM steps/s {:.3g}",
                             100.0 * run.liquidLeft(),
                             (fluid.steps() - lastFluid) / (wall - lastWall),

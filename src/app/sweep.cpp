@@ -77,19 +77,27 @@ std::string lastBlowUp(const std::filesystem::path& log) {
 // The --set for a second try of a run that blew up, or none. A blow-up repeats to the bit from
 // the same checkpoint: the second try takes a smaller step, which the restart writes into the
 // run's case.toml, so a later resume keeps it (the 3 sigma0 study run went on this way with
-// 0.3 -> 0.2). Only where the fluid's CFL number tripped the check (a smaller step does not
-// help the DEM's overlaps), and not where the study sets solver.cfl itself: its --set would
-// undo the change on the next resume, or the run would not be the one it names.
+// 0.3 -> 0.2). Where the fluid's CFL number tripped the check, and where an overlap did: the
+// overlaps that stop drying runs come from the flow throwing the wet granule against a wall
+// (the 10 sigma0, omega 0 study run hit the x- wall at 0.15 m/s with 14 % of its liquid left),
+// and a smaller fluid step, which bounds the kick the flow and the particles' reaction give,
+// took that run past the point where it had stopped. Not where the study sets solver.cfl
+// itself: its --set would undo the change on the next resume, or the run would not be the one
+// it names.
 std::optional<std::string> retryWithSmallerStep(const StudyRun& run,
                                                 const std::filesystem::path& dir) {
     const auto cfl = runCfl(dir);
-    if (!cfl || lastBlowUp(dir / "log.txt").find("(CFL ") == std::string::npos) return std::nullopt;
+    const std::string blowUp = lastBlowUp(dir / "log.txt");
+    const char* check = blowUp.find("(CFL ") != std::string::npos                ? "CFL"
+                        : blowUp.find("an overlap reached") != std::string::npos ? "overlap"
+                                                                                 : nullptr;
+    if (!cfl || !check) return std::nullopt;
     const auto sets = run.overrides();
     if (std::any_of(sets.begin(), sets.end(),
                     [](const auto& s) { return s.rfind("solver.cfl=", 0) == 0; })) {
-        fmt::print("\nrun {} blew up on the CFL check; not tried again, as the study sets "
+        fmt::print("\nrun {} blew up on the {} check; not tried again, as the study sets "
                    "solver.cfl itself\n",
-                   run.name);
+                   run.name, check);
         return std::nullopt;
     }
     return fmt::format("solver.cfl={:.6g}", *cfl * 2.0 / 3.0);
@@ -136,8 +144,9 @@ std::map<std::string, std::string> readFlatJson(const std::filesystem::path& fil
 double sweepFraction(const std::vector<SweepShare>& shares) {
     double left = 0, done = 0;
     for (const auto& s : shares) {
-        left += s.work * (1 - s.before);
-        done += s.work * std::max(0.0, s.now - s.before);
+        const double did = s.work * std::max(0.0, s.now - s.before);
+        left += s.failed ? did : s.work * (1 - s.before);
+        done += did;
     }
     return left > 0 ? done / left : 0.0;
 }
@@ -390,7 +399,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
     std::size_t next = 0, finished = 0, failed = 0;
     auto noProcess = [&](std::size_t index, const char* what) {
         ++finished, ++failed;
-        shares[shareOf[index]].now = 1;
+        shares[shareOf[index]].failed = true;
         fmt::print("\nrun {} failed: no process could be started for {}\n", st.runs[index].name,
                    what);
     };
@@ -452,7 +461,11 @@ int runSweep(const Study& st, const SweepOptions& o) {
                 continue;
             }
         ++finished;
-        shares[shareOf[it->second]].now = 1;
+        SweepShare& share = shares[shareOf[it->second]];
+        if (ok)
+            share.now = 1;
+        else
+            share.failed = true;
         if (!ok) {
             ++failed;
             fmt::print("\nrun {} failed (see {})\n", run.name,

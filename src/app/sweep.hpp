@@ -38,6 +38,10 @@ std::map<std::string, std::string> readFlatJson(const std::filesystem::path& fil
 // sweep started (a run resumed from its checkpoint; 0 for a fresh one) and how far it is now.
 struct SweepShare {
     double work = 1, before = 0, now = 0;
+    // A run that failed: it will do no more than it did (before to now), so that much is all
+    // that was left of it. Counted as finished, it would credit the sweep with work it never
+    // did: a run at 10 sigma0 failing in its first minute made the ETA 12 minutes, not 6 hours.
+    bool failed = false;
 };
 // The fraction of the sweep's work done since it started: each run counts with its work times
 // what it did since then, over the work that was left. 0 when nothing was left.

@@ -27,6 +27,11 @@ std::string formatDuration(double s) {
     return fmt::format("{}s", t);
 }
 
+double progressEta(double elapsed, double fraction, double startFraction) {
+    const double did = fraction - startFraction;
+    return did > 0 ? elapsed * (1.0 - fraction) / did : -1;
+}
+
 std::string progressLine(const std::string& where, double fraction, const std::string& fields,
                          double elapsed, double eta) {
     return fmt::format("{}  {:5.1f} %  {}  elapsed {}  ETA {}", where, 100.0 * fraction, fields,
@@ -76,7 +81,7 @@ void Progress::update(double time, double frac, const std::string& fields, bool 
     if (!force && std::chrono::duration<double>(now - last_).count() < interval_) return;
     last_ = now;
     const double el = elapsed();
-    const double eta = frac > 0 ? el * (1.0 - frac) / frac : -1;
+    const double eta = progressEta(el, frac, startFraction_);
     const std::string where = countLabel_.empty()
                                   ? fmt::format("t = {:.4e} s", time)
                                   : fmt::format("{} {:.3g}/{:.0f}", countLabel_, time, endTime_);

@@ -18,6 +18,10 @@ class Progress {
     void update(double time, double fraction, const std::string& fields, bool force = false);
     void finish();
     double elapsed() const;
+    // A run restarted from a checkpoint starts at this fraction: the ETA extrapolates what this
+    // process did, not what the run as a whole did (which credits it with the earlier
+    // processes' hours: "71 %, elapsed 3m, ETA 1m" for a run with hours to go).
+    void resumeAt(double fraction) { startFraction_ = fraction; }
 
   private:
     double endTime_;
@@ -25,10 +29,15 @@ class Progress {
     bool tty_;
     std::chrono::steady_clock::time_point start_, last_;
     double interval_;
+    double startFraction_ = 0;
     bool printed_ = false;
 };
 
 std::string formatDuration(double seconds);
+
+// The time left when `fraction` is done after `elapsed` s of a process that started at
+// `startFraction`; negative (printed "--") while it has done nothing yet.
+double progressEta(double elapsed, double fraction, double startFraction = 0);
 
 // The line Progress prints: "WHERE  62.7 %  FIELDS  elapsed 11m54s  ETA 7m04s".
 std::string progressLine(const std::string& where, double fraction, const std::string& fields,

@@ -51,6 +51,25 @@ set +e
 set -e
 if grep -q "trying it once more" "$out/nlog.txt"; then echo "--no-retry retried"; exit 1; fi
 test "$(grep -c "blow-up at fluid step" "$out/n/cohesion_wet-75000.0/log.txt")" -eq 1
+# An overlap blow-up is tried again the same way: here a wet cohesion 200 times the case's pulls
+# the particles into each other and into the walls within 0.1 ms at any step.
+sed -e 's/^cohesion_wet = 75e3$/cohesion_wet = 3e7/' "$src/tests/cases/tiny_drop.toml" > "$out/sticky.toml"
+grep -q "^cohesion_wet = 3e7$" "$out/sticky.toml"
+cat > "$out/sticky_study.toml" <<'TOML'
+[study]
+base = "sticky.toml"
+[[rows]]
+"particles.cohesion_dry" = 150e3
+TOML
+set +e
+"$granula" sweep "$out/sticky_study.toml" -o "$out/o" --threads 1 > "$out/olog.txt" 2>&1
+set -e
+run="$out/o/cohesion_dry-150000.0"
+grep -q "blow-up at fluid step .*: an overlap reached" "$run/log.txt" || { cat "$run/log.txt"; exit 1; }
+grep -q "run cohesion_dry-150000.0 blew up (see $run/log.txt); trying it once more from the start with solver.cfl=0.2$" "$out/olog.txt" ||
+  { cat "$out/olog.txt"; exit 1; }
+test "$(grep -c "blow-up at fluid step .*: an overlap reached" "$run/log.txt")" -eq 2
+grep -q "run cohesion_dry-150000.0 failed" "$out/olog.txt"
 # From a checkpoint: a run that stopped at t = 3e-4 (its granule.json gone, as after an
 # interrupt) and whose case was made to blow up from there. The sweep resumes it from the
 # checkpoint, and the second try starts from that checkpoint again, with the smaller step.
