@@ -286,15 +286,23 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
     md << "# " << st.title << "\n\n"
        << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}{}.\n\n",
                       st.file.string(), st.baseCase.string(), st.runs.size(), done,
-                      notDry ? fmt::format(" ({} of them not dry: they reached their end time "
-                                           "first, and their figures are not a granule's)",
-                                           notDry)
-                             : std::string(),
-                      stalledRuns ? fmt::format(" ({} of them stalled: their drying stopped with "
-                                                "liquid left, and their granule is measured as "
-                                                "it stood; open markers in the figure)",
-                                                stalledRuns)
-                                  : std::string());
+                      notDry == 1 ? std::string(" (1 of them not dry: it reached its end time "
+                                                "first, and its figures are not a granule's)")
+                      : notDry    ? fmt::format(" ({} of them not dry: they reached their end "
+                                                   "time first, and their figures are not a "
+                                                   "granule's)",
+                                                notDry)
+                                  : std::string(),
+                      stalledRuns == 1
+                          ? std::string(" (1 of them stalled: its drying stopped with liquid "
+                                        "left, and its granule is measured as it stood; an open "
+                                        "marker in the figure)")
+                      : stalledRuns ? fmt::format(" ({} of them stalled: their drying stopped "
+                                                  "with liquid left, and their granule is "
+                                                  "measured as it stood; open markers in the "
+                                                  "figure)",
+                                                  stalledRuns)
+                                    : std::string());
     if (!st.runs.empty() && !st.fixed.empty()) {
         md << "Set in every run:";
         for (const auto& [k, v] : st.runs[0].values)

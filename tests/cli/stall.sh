@@ -120,7 +120,7 @@ grep -q "^stall_liquid_loss-1.0,stalled," "$out/s/results.csv" || { cat "$out/s/
 grep -q "^stall_liquid_loss-0.1,done," "$out/s/results.csv"
 grep -q "| stalled with 9.7 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" || { cat "$out/s/REPORT.md"; exit 1; }
 if grep -q "not dry" "$out/s/REPORT.md"; then echo "a stalled run reported as not dry"; exit 1; fi
-grep -q "(1 of them stalled: their drying stopped with liquid left" "$out/s/REPORT.md"
+grep -q "(1 of them stalled: its drying stopped with liquid left, and its granule is measured as it stood; an open marker in the figure)" "$out/s/REPORT.md"
 # Out of range: named, with the range.
 if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_window=0.001 2>&1); then
   echo "stall_window = 0.001 accepted"; exit 1; fi
