@@ -493,3 +493,35 @@ TEST(FluidDiagnostics, LiquidOnTheWallsIsThatOfTheCellsTouchingAWall) {
         EXPECT_NEAR(s.liquidVolumeOnWalls(), expect, 1e-12 * expect) << periodicX;
     }
 }
+
+TEST(FluidDiagnostics, LiquidNearSpheresCountsEachCellWithinReachOnce) {
+    // Unit cells, α = 1 everywhere, so the sums count cells. A sphere of radius 0.5 on a cell
+    // centre reaches 1.5: the cell, its 6 face and 12 edge neighbours (distance 1 and √2), not
+    // the 8 corners (√3). A second sphere one cell over shares 10 of its 19 cells with the first.
+    Grid g;
+    g.nx = g.ny = g.nz = 8;
+    g.dx = 1.0;
+    const std::vector<double> ones(g.cells(), 1.0);
+    const std::array<bool, 3> walls{false, false, false}, periodicX{true, false, false};
+    const Vec3 mid = g.cellCentre(4, 4, 4), next = g.cellCentre(5, 4, 4);
+    EXPECT_EQ(sumNearSpheres(g, walls, ones, {mid}, {0.5}), 19.0);
+    EXPECT_EQ(sumNearSpheres(g, walls, ones, {mid, next}, {0.5, 0.5}), 28.0);
+    EXPECT_EQ(sumNearSpheres(g, walls, ones, {}, {}), 0.0);
+    // In the corner cell the walls cut it to the cell, 3 face and 3 edge neighbours; with x
+    // periodic the cells beyond x− are those at the x+ end: 1 face and 2 edge neighbours more.
+    const Vec3 corner = g.cellCentre(0, 0, 0);
+    EXPECT_EQ(sumNearSpheres(g, walls, ones, {corner}, {0.5}), 7.0);
+    EXPECT_EQ(sumNearSpheres(g, periodicX, ones, {corner}, {0.5}), 10.0);
+    // The sum weighs the cells: α = 0.25 in the sphere's own cell only.
+    std::vector<double> a(g.cells(), 0.0);
+    a[g.index(4, 4, 4)] = 0.25;
+    a[g.index(0, 0, 0)] = 1.0; // out of reach
+    EXPECT_EQ(sumNearSpheres(g, walls, a, {mid}, {0.5}), 0.25);
+    // Through the solver: the volume, in m³.
+    Grid h = g;
+    h.dx = 1e-5;
+    FluidSolver s(h, FluidProperties{}, FluidOptions{});
+    s.alphaMutable().assign(h.cells(), 1.0);
+    EXPECT_NEAR(s.liquidVolumeNear({h.cellCentre(4, 4, 4)}, {0.5e-5}), 19 * h.cellVolume(),
+                1e-12 * h.cellVolume());
+}

@@ -16,8 +16,9 @@ struct RunFacts {
     std::optional<double> liquidLeft;         // fraction of the initial liquid volume
     std::optional<bool> dry;                  // a drying run: did it end dry (or at its end time)?
     std::optional<std::pair<Vec3, Vec3>> box; // the box's corners, where known
-    std::optional<bool> stalled;         // a drying run with the check on: did it end as stalled?
-    std::optional<double> liquidOnWalls; // of liquidLeft, the part in the cells along the walls
+    std::optional<bool> stalled;           // a drying run with the check on: did it end as stalled?
+    std::optional<double> liquidOnWalls;   // of liquidLeft, the part in the cells along the walls
+    std::optional<double> liquidAtGranule; // of liquidLeft, the part still wetting the granule
 };
 
 // A granule within a tenth of a particle radius of a side of its box has met it: its shape may

@@ -186,6 +186,9 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         facts.liquidOnWalls = historyValueAt(dir / "history.csv", "liquid_on_walls", *t);
         if (facts.liquidOnWalls && !std::isfinite(*facts.liquidOnWalls))
             facts.liquidOnWalls.reset();
+        facts.liquidAtGranule = historyValueAt(dir / "history.csv", "liquid_at_granule", *t);
+        if (facts.liquidAtGranule && !std::isfinite(*facts.liquidAtGranule))
+            facts.liquidAtGranule.reset();
         // Else from the fluid snapshot of the same time, where the run wrote one.
         if (!facts.liquidOnWalls && facts.liquidLeft)
             facts.liquidOnWalls =
@@ -208,6 +211,7 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         if (const auto w = number("wall_time")) facts.wallTime = *w;
         if (!facts.liquidLeft) facts.liquidLeft = number("liquid_left");
         if (!facts.liquidOnWalls) facts.liquidOnWalls = number("liquid_on_walls");
+        if (!facts.liquidAtGranule) facts.liquidAtGranule = number("liquid_at_granule");
         if (!facts.dry)
             if (const auto d = number("dry")) facts.dry = *d != 0.0;
         if (facts.simulatedTime == 0)

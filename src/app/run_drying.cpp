@@ -155,7 +155,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                                               "dem_steps",
                                               "fluid_dt_stable",
                                               "granule_radius_of_gyration",
-                                              "liquid_on_walls"};
+                                              "liquid_on_walls",
+                                              "liquid_at_granule"};
     double nextOut = outEvery, nextHist = histEvery;
     const auto checkpointFile = o.outputDir / "checkpoint.bin";
     // Wall time of the whole run: a restart adds its own to what the checkpoint recorded.
@@ -342,7 +343,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      double(dem.steps()),
                      fluid.stableTimeStep(),
                      run.granuleRadiusOfGyration(),
-                     run.liquidOnWalls()});
+                     run.liquidOnWalls(),
+                     run.liquidAtGranule()});
         if (budget) {
             const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();
@@ -505,7 +507,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
             "the granule's radius of gyration moved by {:.2g} of itself "
             "(below drying.stall_shrinkage = {:g}). {:.0f} % of the liquid left lies in the "
-            "cells along the box's walls. The paper's evaporation removes liquid only where its "
+            "cells along the box's walls and {:.0f} % within a cell of the granule. The paper's "
+            "evaporation removes liquid only where its "
             "surface is convex (MODEL.md eq. 12): a concave film, on a wall where the drop met "
             "it or in the particle network, does not dry. The granule is measured as it "
             "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
@@ -513,6 +516,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
             stall.shrinkageFraction(), stall.limits().shrinkage,
             run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
+            run.liquidLeft() > 0 ? 100 * run.liquidAtGranule() / run.liquidLeft() : 0.0,
             o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
@@ -541,7 +545,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         o.outputDir, dem.particles().position, dem.particles().radius,
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
                  stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt,
-                 run.liquidOnWalls()});
+                 run.liquidOnWalls(), run.liquidAtGranule()});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

@@ -42,6 +42,43 @@ inline double sumOverWallCells(const Grid& g, const std::array<bool, 3>& periodi
     return s;
 }
 
+// Σ v over the cells whose centre lies within r_i + Δx of one of the spheres (x_i, r_i), each
+// cell once; periodic axes wrap. With α for v and a granule's particles: the liquid that still
+// wets the granule, in its pores and in a cell-wide shell about it (the pores are smaller than
+// a cell, so every cell inside the granule is within reach), and not the films a drop left on
+// the box's walls away from it.
+inline double sumNearSpheres(const Grid& g, const std::array<bool, 3>& periodic,
+                             const std::vector<double>& v, const std::vector<Vec3>& x,
+                             const std::vector<double>& r) {
+    const int n[3] = {g.nx, g.ny, g.nz};
+    std::vector<char> near(g.cells(), 0);
+    for (std::size_t p = 0; p < x.size(); ++p) {
+        const double reach = r[p] + g.dx;
+        int lo[3], hi[3];
+        for (int d = 0; d < 3; ++d) {
+            const double u = (x[p][d] - g.origin[d]) / g.dx - 0.5; // in cell-centre units
+            lo[d] = int(std::ceil(u - reach / g.dx));
+            hi[d] = int(std::floor(u + reach / g.dx));
+            if (!periodic[d]) lo[d] = std::max(lo[d], 0), hi[d] = std::min(hi[d], n[d] - 1);
+        }
+        for (int k = lo[2]; k <= hi[2]; ++k)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int i = lo[0]; i <= hi[0]; ++i) {
+                    // The distance to the sphere's own image of the cell, then the wrap.
+                    const Vec3 c = g.cellCentre(i, j, k);
+                    if (norm2(c - x[p]) > reach * reach) continue;
+                    const int w[3] = {i, j, k};
+                    int q[3];
+                    for (int d = 0; d < 3; ++d) q[d] = ((w[d] % n[d]) + n[d]) % n[d];
+                    near[g.index(q[0], q[1], q[2])] = 1;
+                }
+    }
+    double s = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c)
+        if (near[c]) s += v[c];
+    return s;
+}
+
 // Trilinear interpolation weights from the eight cell centres around p (clamped at the
 // boundary so the field is continuous everywhere: a cell-constant value would make the
 // capillary distance h_c jump, MODEL.md §2). The same weights spread forces back (eq. 13).

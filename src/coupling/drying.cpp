@@ -249,6 +249,15 @@ double DryingRun::meanDistanceToCentre() const {
     return x.empty() ? 0.0 : d / double(x.size());
 }
 
+double DryingRun::liquidAtGranule() const {
+    const auto& p = dem_->particles();
+    std::vector<Vec3> x;
+    std::vector<double> r;
+    for (auto i : largestCluster(p.position, p.radius))
+        x.push_back(p.position[i]), r.push_back(p.radius[i]);
+    return fluid_->liquidVolumeNear(x, r) / initialVolume_;
+}
+
 double DryingRun::granuleRadiusOfGyration() const {
     return granula::granuleRadiusOfGyration(dem_->particles().position, dem_->particles().radius);
 }

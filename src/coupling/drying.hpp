@@ -59,6 +59,10 @@ class DryingRun {
     double liquidLeft() const { return fluid_->liquidVolume() / initialVolume_; }
     // The part of it in the cells along the box's walls (FluidSolver::liquidVolumeOnWalls).
     double liquidOnWalls() const { return fluid_->liquidVolumeOnWalls() / initialVolume_; }
+    // The part of it that still wets the granule (the largest contact cluster, MODEL.md §5):
+    // in the cells within a particle radius and a cell of its particles. Where a drop met a
+    // wall it falls to nothing while films stay there: when the granule itself dried.
+    double liquidAtGranule() const;
     double meanDistanceToCentre() const;
     // The largest contact cluster's radius of gyration (MODEL.md §5): the granule's size, which
     // neither the strays nor the granule's travel through the box change.

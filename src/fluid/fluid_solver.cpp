@@ -717,6 +717,11 @@ double FluidSolver::liquidVolumeOnWalls() const {
     return sumOverWallCells(grid_, periodic_, alpha_) * grid_.cellVolume();
 }
 
+double FluidSolver::liquidVolumeNear(const std::vector<Vec3>& x,
+                                     const std::vector<double>& r) const {
+    return sumNearSpheres(grid_, periodic_, alpha_, x, r) * grid_.cellVolume();
+}
+
 Vec3 FluidSolver::momentum() const {
     return momentumOf(u_, rho_);
 }

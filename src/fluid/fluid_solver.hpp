@@ -198,6 +198,8 @@ class FluidSolver {
     // that met the box leaves a film, which the curvature-driven evaporation does not dry where
     // it is concave.
     double liquidVolumeOnWalls() const;
+    // m³, Σ α ΔV over the cells within r_i + Δx of one of the spheres (sumNearSpheres).
+    double liquidVolumeNear(const std::vector<Vec3>& x, const std::vector<double>& r) const;
     double maxSpeed() const; // m/s, max over faces of |u_c|; non-finite if a face is (fastestFace)
     // Where maxSpeed is: the face of the largest |u_c|, or the first non-finite one. For the
     // blow-up message, which names the place.

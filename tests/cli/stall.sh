@@ -20,6 +20,13 @@ grep -q "^stalled at t = 1.6000e-03 s" "$out/log.txt"
 grep -q "granula run $out/straight/case.toml --restart --set drying.stall_window=0 goes on" "$out/log.txt"
 grep -q '"dry": 0' "$out/straight/granule.json"
 grep -q '"stalled": 1' "$out/straight/granule.json"
+# Where the liquid left is: the message gives the granule's share as granule.json has it (a
+# tiny drop clear of the walls: all of it within a cell of the granule, to the per cent).
+at=$(sed -n 's/^  "liquid_at_granule": \(.*\),$/\1/p' "$out/straight/granule.json")
+left=$(sed -n 's/^  "liquid_left": \(.*\),$/\1/p' "$out/straight/granule.json")
+share=$(python3 -c "print(f'{100 * float(\"$at\") / float(\"$left\"):.0f}')")
+grep -q "0 % of the liquid left lies in the cells along the box's walls and $share % within a cell of the granule" "$out/log.txt" ||
+  { echo "share $share"; grep "drying stalled" "$out/log.txt"; exit 1; }
 # The run ended on a history row, and wrote its last snapshot there.
 tail -1 "$out/straight/history.csv" | grep -q "^0.0016,"
 grep -q 'timestep="0.0016"' "$out/straight/particles.pvd"

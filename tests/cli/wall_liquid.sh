@@ -9,7 +9,7 @@ trap 'rm -rf "$out"' EXIT
 c="$src/tests/cases/tiny_drop.toml"
 "$granula" run "$c" -o "$out/r" --threads 2 --set drop.centre=[40e-6,80e-6,80e-6] \
   --set simulation.end_time=1e-3 > "$out/log.txt"
-head -1 "$out/r/history.csv" | grep -q ",granule_radius_of_gyration,liquid_on_walls$"
+head -1 "$out/r/history.csv" | grep -q ",granule_radius_of_gyration,liquid_on_walls,liquid_at_granule$"
 # On the walls from the first row (the drop reaches into the wall cells), never more than all.
 python3 - "$out/r/history.csv" <<'PY'
 import csv, sys
@@ -21,7 +21,8 @@ for r in rows:
 assert float(first["liquid_on_walls"]) > 0.01, first["liquid_on_walls"]
 PY
 run_value=$(sed -n 's/^  "liquid_on_walls": \(.*\),$/\1/p' "$out/r/granule.json")
-hist_value=$(tail -1 "$out/r/history.csv" | awk -F, '{print $NF}')
+column() { python3 -c "import csv, sys; print(list(csv.DictReader(open(sys.argv[1])))[-1][sys.argv[2]])" "$@"; }
+hist_value=$(column "$out/r/history.csv" liquid_on_walls)
 python3 -c "import sys; a, b = float('$run_value'), float('$hist_value'); sys.exit(abs(a - b) > 1e-5 * b)" ||
   { echo "granule.json $run_value, history $hist_value"; exit 1; }
 # A history without the column: analyze takes it from the fluid snapshot of the same time.
@@ -38,7 +39,7 @@ python3 -c "import sys; a, b = float('$from_vti'), float('$hist_value'); sys.exi
   --set boundary.x_low=periodic --set boundary.x_high=periodic \
   --set 'drop.centre=[40e-6,100e-6,40e-6]' --set simulation.end_time=5e-4 > /dev/null
 grep -q 'WholeExtent="0 12 0 15 0 18"' "$out/p/vtk/fluid_00000.vti"
-hist_value=$(tail -1 "$out/p/history.csv" | awk -F, '{print $NF}')
+hist_value=$(column "$out/p/history.csv" liquid_on_walls)
 python3 -c "import sys; sys.exit(not float('$hist_value') > 0.01)" || { echo "on the z- wall: $hist_value"; exit 1; }
 cut -d, -f1-26 "$out/p/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/p/history.csv"
 sed -i '/"liquid_on_walls"/d' "$out/p/granule.json"
