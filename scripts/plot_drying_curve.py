@@ -15,6 +15,9 @@ a.plot(t, [100 * v for v in h["liquid_left"]], "C0-", label="liquid left")
 if "liquid_on_walls" in h:
     a.plot(t, [100 * v if isinstance(v, float) else math.nan for v in h["liquid_on_walls"]],
            "C0--", label="of it in the cells along the walls")
+if "liquid_at_granule" in h:
+    a.plot(t, [100 * v if isinstance(v, float) else math.nan for v in h["liquid_at_granule"]],
+           "C0:", label="of it within a cell of the granule")
 a.set_xlabel("time (ms)")
 a.set_ylabel("liquid left (%)", color="C0")
 b = a.twinx()
