@@ -189,3 +189,38 @@ TEST(DryingStall, TheD2LawsLeastLossOverAWindow) {
     EXPECT_EQ(d2LawLeastLoss(1.0), 1.0);
     EXPECT_EQ(d2LawLeastLoss(3.0), 1.0);
 }
+
+// A granule dry and settled while films elsewhere still lose 20 % a window (more than the
+// liquid limit): it ends at the window's end where its size has settled, as a dry granule;
+// without the dry flag it goes on, and a granule that still moves goes on either way. The
+// state keeps why it ended, and a restart without the dry-granule end forgets it.
+TEST(DryingStall, ADryGranuleThatHasSettledEndsThoughTheFilmsStillDry) {
+    const double w = kDefault.window;
+    auto films = [&](double t) { return 0.06 * std::pow(0.8, t / w); }; // 20 % a window
+    DryingStall s(kDefault);
+    s.check(0.0, films(0.0), 2e-4, true);
+    EXPECT_FALSE(s.check(w, films(w), 2e-4 * (1 + 1e-3), true));          // still settling
+    EXPECT_FALSE(s.check(2 * w, films(2 * w), 2e-4 * (1 + 1e-3), false)); // not dry
+    ASSERT_TRUE(s.check(3 * w, films(3 * w), 2e-4 * (1 + 1e-3 + 1e-5), true));
+    EXPECT_TRUE(s.dryGranule());
+    EXPECT_NEAR(s.lossFraction(), 0.2, 1e-12);
+    // The slow tail of the stall itself is not a dry granule's end, dry flag or not.
+    DryingStall slow(kDefault);
+    slow.check(0.0, 0.05, 2e-4, true);
+    EXPECT_TRUE(slow.check(w, 0.048, 2e-4, true));
+    EXPECT_FALSE(slow.dryGranule());
+    // The state says 2 for a dry granule's end; restored, it ends at once, until forgotten.
+    const auto state = s.state();
+    EXPECT_EQ(state[8], 2.0);
+    DryingStall again(kDefault);
+    ASSERT_EQ(again.restore(state), DryingStall::Restored::Exactly);
+    EXPECT_TRUE(again.stalled() && again.dryGranule());
+    again.forgetDryGranule();
+    EXPECT_FALSE(again.stalled());
+    EXPECT_FALSE(again.check(4 * w, films(4 * w), 2e-4 * (1 + 1e-3 + 1e-5), false));
+    // A stalled state restored: forgetting the dry granule leaves a plain stall alone.
+    DryingStall plain(kDefault);
+    ASSERT_EQ(plain.restore(slow.state()), DryingStall::Restored::Exactly);
+    plain.forgetDryGranule();
+    EXPECT_TRUE(plain.stalled());
+}

@@ -37,6 +37,8 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
             j << fmt::format("  \"liquid_on_walls\": {:.6g},\n", *facts.liquidOnWalls);
         if (facts.dry) j << fmt::format("  \"dry\": {},\n", *facts.dry ? 1 : 0);
         if (facts.stalled) j << fmt::format("  \"stalled\": {},\n", *facts.stalled ? 1 : 0);
+        if (facts.granuleDry)
+            j << fmt::format("  \"granule_dry\": {},\n", *facts.granuleDry ? 1 : 0);
         if (facts.liquidAtGranule)
             j << fmt::format("  \"liquid_at_granule\": {:.6g},\n", *facts.liquidAtGranule);
         if (facts.box && m.granule) {

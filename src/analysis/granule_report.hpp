@@ -19,6 +19,8 @@ struct RunFacts {
     std::optional<bool> stalled;           // a drying run with the check on: did it end as stalled?
     std::optional<double> liquidOnWalls;   // of liquidLeft, the part in the cells along the walls
     std::optional<double> liquidAtGranule; // of liquidLeft, the part still wetting the granule
+    // Stalled because the granule was dry and settled, with liquid still drying elsewhere.
+    std::optional<bool> granuleDry;
 };
 
 // A granule within a tenth of a particle radius of a side of its box has met it: its shape may

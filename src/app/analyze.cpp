@@ -220,6 +220,9 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         if (const auto st = number("stalled"), t = number("simulated_time");
             st && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
             facts.stalled = *st != 0.0;
+        if (const auto gd = number("granule_dry"), t = number("simulated_time");
+            gd && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
+            facts.granuleDry = *gd != 0.0;
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -234,10 +234,10 @@ int runDemCase(const Case& c, const RunOptions& o) {
                "kinetic energy {:.3e} J, {} neighbour-list builds\n",
                d.contacts, meanCoordination(d, n), d.maxOverlapOverRadius, dem.kineticEnergy(),
                dem.neighbors().builds());
-    const auto g =
-        writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
-                           RunFacts{dem.time(), wallBefore + wall, std::nullopt, std::nullopt,
-                                    boxOf(c), std::nullopt, std::nullopt, std::nullopt});
+    const auto g = writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
+                                      RunFacts{dem.time(), wallBefore + wall, std::nullopt,
+                                               std::nullopt, boxOf(c), std::nullopt, std::nullopt,
+                                               std::nullopt, std::nullopt});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
                "{:.4g} m\n",
                g.granule, g.strays, g.packingDensityHull, g.outerRadius);

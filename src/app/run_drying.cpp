@@ -95,6 +95,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                2 * b.fluid.dropRadius, g.nx, g.ny, g.nz, n, b.dem.achievedSolidFraction, b.dem.dt);
     const double endTime = c.real("simulation.end_time");
     const double endLiquid = c.real("drying.end_liquid_fraction");
+    const bool endWhenGranuleDry = c.boolean("drying.end_when_granule_dry");
     const double outEvery = c.real("output.interval");
     const double histEvery = c.real("output.history_interval");
     const bool vtk = c.boolean("output.vtk");
@@ -220,6 +221,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 fmt::print("note: the stall limits changed: the drying is judged by them at the "
                            "next check\n");
             }
+            if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
@@ -468,8 +470,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
         // On the history's rows: a step that ends the run so records its own forces' diagnostics.
-        if (onHistoryTime && stall.due(fluid.time()))
-            stall.check(fluid.time(), run.liquidLeft(), run.granuleRadiusOfGyration());
+        if (onHistoryTime && stall.due(fluid.time())) {
+            // A dry granule: none of the liquid within a cell of it, once it is the granule (a
+            // few particles in contact early on, or strays dry on a wall, are not).
+            double share = 0;
+            const bool granuleDry =
+                endWhenGranuleDry && run.liquidAtGranule(&share) < endLiquid && share >= 0.5;
+            stall.check(fluid.time(), run.liquidLeft(), run.granuleRadiusOfGyration(), granuleDry);
+        }
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
@@ -501,7 +509,20 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     progress.finish();
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
-    if (stall.stalled() && !dry())
+    if (stall.stalled() && stall.dryGranule() && !dry()) {
+        const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
+        fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
+                   "moved by {:.2g} of itself (below drying.stall_shrinkage = {:g}), and less "
+                   "than drying.end_liquid_fraction = {:g} of the drop's liquid lies within a "
+                   "cell of it. {:.2f} % of the drop's liquid is left, {:.0f} % of that in the "
+                   "cells along the box's walls{}; it lost {:.3g} of itself over that span. The "
+                   "granule is measured as it stands; granula run {}/case.toml --restart --set "
+                   "drying.end_when_granule_dry=false goes on.\n",
+                   stall.span(), stall.shrinkageFraction(), stall.limits().shrinkage, endLiquid,
+                   100 * run.liquidLeft(), 100 * onWalls,
+                   onWalls >= 0.5 ? ", films where the drop met them" : "", stall.lossFraction(),
+                   o.outputDir.string());
+    } else if (stall.stalled() && !dry())
         fmt::print(
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
@@ -521,7 +542,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()             ? "dry"
-               : stall.stalled() ? "stalled"
+               : stall.stalled() ? (stall.dryGranule() ? "stalled (the granule dry)" : "stalled")
                                  : "end time reached",
                fluid.time(), fluid.steps(), dem.steps(), formatDuration(wall),
                o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
@@ -545,7 +566,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         o.outputDir, dem.particles().position, dem.particles().radius,
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
                  stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt,
-                 run.liquidOnWalls(), run.liquidAtGranule()});
+                 run.liquidOnWalls(), run.liquidAtGranule(),
+                 stall.enabled() && endWhenGranuleDry
+                     ? std::optional<bool>(stall.stalled() && stall.dryGranule() && !dry())
+                     : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

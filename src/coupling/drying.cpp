@@ -249,12 +249,13 @@ double DryingRun::meanDistanceToCentre() const {
     return x.empty() ? 0.0 : d / double(x.size());
 }
 
-double DryingRun::liquidAtGranule() const {
+double DryingRun::liquidAtGranule(double* granuleShare) const {
     const auto& p = dem_->particles();
     std::vector<Vec3> x;
     std::vector<double> r;
     for (auto i : largestCluster(p.position, p.radius))
         x.push_back(p.position[i]), r.push_back(p.radius[i]);
+    if (granuleShare) *granuleShare = p.size() ? double(x.size()) / double(p.size()) : 0.0;
     return fluid_->liquidVolumeNear(x, r) / initialVolume_;
 }
 

@@ -62,7 +62,9 @@ class DryingRun {
     // The part of it that still wets the granule (the largest contact cluster, MODEL.md §5):
     // in the cells within a particle radius and a cell of its particles. Where a drop met a
     // wall it falls to nothing while films stay there: when the granule itself dried.
-    double liquidAtGranule() const;
+    // `granuleShare`, where given, receives the cluster's share of the particles: early in a
+    // drying, before the network forms, the largest cluster is a few particles.
+    double liquidAtGranule(double* granuleShare = nullptr) const;
     double meanDistanceToCentre() const;
     // The largest contact cluster's radius of gyration (MODEL.md §5): the granule's size, which
     // neither the strays nor the granule's travel through the box change.

@@ -11,6 +11,12 @@ void declareDryingKeys(Schema& s) {
     s.real("drying.end_liquid_fraction", "", "the drop is dry below this fraction of its liquid")
         .range(0.0, 1.0, true, true)
         .defaultsTo(1e-3);
+    s.boolean("drying.end_when_granule_dry",
+              "with the stall check on, the run also ends at a window's end where the granule "
+              "is dry (below drying.end_liquid_fraction of the liquid within a cell of it, the "
+              "granule holding half of the particles) and its size settled, though films on the "
+              "walls still dry")
+        .defaultsTo(true);
     // A stalled drying (coupling/drying_stall.hpp): compared over windows of simulated time.
     s.real("drying.stall_window", "",
            "the run ends as stalled when, over a window of this fraction of the d2-law drying "

@@ -9,7 +9,9 @@
 // restart checks at the same times). The granule's size is its radius of gyration, of the
 // largest contact cluster about its own centre: a granule that travels through the box and
 // leaves strays on the walls (the study's 3σ0 runs) keeps it, where the particles' mean
-// distance to the centroid of them all grows.
+// distance to the centroid of them all grows. A granule that has dried while films still dry
+// on the walls (the study's 10σ0 runs lose more than the liquid limit a window from such films)
+// ends the same way once its size has settled: the caller says whether it is dry.
 #include <cmath>
 #include <vector>
 
@@ -37,10 +39,16 @@ class DryingStall {
     bool due(double t) const { return enabled() && t >= nextCheck_ * (1 - 1e-12); }
     // At the end of a window (and once at the start of the run, for the first window's
     // start): has the run stalled since the last check? Then the next window starts at t.
-    bool check(double t, double liquidLeft, double granuleSize) {
+    // `granuleDry`: no liquid wets the granule any more (DryingRun::liquidAtGranule); the
+    // run then ends once its size has settled, however fast the liquid elsewhere goes.
+    bool check(double t, double liquidLeft, double granuleSize, bool granuleDry = false) {
         if (!enabled()) return false;
-        stalled_ = hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_ &&
-                   std::abs(granuleSize - refSize_) < limits_.shrinkage * refSize_;
+        const bool settled =
+            hasReference_ && std::abs(granuleSize - refSize_) < limits_.shrinkage * refSize_;
+        const bool slow =
+            hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
+        stalled_ = settled && (slow || granuleDry);
+        dryGranule_ = stalled_ && !slow;
         if (stalled_) {
             lossFraction_ = (refLiquid_ - liquidLeft) / refLiquid_;
             shrinkageFraction_ = std::abs(granuleSize - refSize_) / refSize_;
@@ -51,6 +59,13 @@ class DryingStall {
         return stalled_;
     }
     bool stalled() const { return stalled_; }
+    // It ended because its granule was dry and settled, the liquid elsewhere still going.
+    bool dryGranule() const { return dryGranule_; }
+    // A restart that no longer ends on a dry granule (the check for it switched off): the
+    // next check judges the next window.
+    void forgetDryGranule() {
+        if (dryGranule_) stalled_ = dryGranule_ = false;
+    }
     // Over the span that stalled (the time between its two checks):
     double lossFraction() const { return lossFraction_; }
     double shrinkageFraction() const { return shrinkageFraction_; }
@@ -59,15 +74,25 @@ class DryingStall {
 
     // What the size is, in the state: 1, the granule's radius of gyration. (A state of 12
     // numbers, without it, was of the particles' mean distance to their centre: a restart from
-    // it takes its reference again.)
+    // it takes its reference again.) Whether it stalled is 1, or 2 where it ended on a dry
+    // granule.
     static constexpr double kSizeMeasure = 1;
     // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
     // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
     // restarted with the check on and the same limits ends at once, as a dry one does.
     std::vector<double> state() const {
-        return {limits_.window,     limits_.liquidLoss, limits_.shrinkage,  nextCheck_,
-                refTime_,           refLiquid_,         refSize_,           hasReference_ ? 1. : 0.,
-                stalled_ ? 1. : 0., lossFraction_,      shrinkageFraction_, span_,
+        return {limits_.window,
+                limits_.liquidLoss,
+                limits_.shrinkage,
+                nextCheck_,
+                refTime_,
+                refLiquid_,
+                refSize_,
+                hasReference_ ? 1. : 0.,
+                stalled_ ? (dryGranule_ ? 2. : 1.) : 0.,
+                lossFraction_,
+                shrinkageFraction_,
+                span_,
                 kSizeMeasure};
     }
     enum class Restored { Exactly, NewLimits, No };
@@ -83,6 +108,7 @@ class DryingStall {
         hasReference_ = s[7] != 0;
         const bool same = s[1] == limits_.liquidLoss && s[2] == limits_.shrinkage;
         stalled_ = same && s[8] != 0;
+        dryGranule_ = stalled_ && s[8] == 2;
         lossFraction_ = s[9], shrinkageFraction_ = s[10], span_ = s[11];
         return same ? Restored::Exactly : Restored::NewLimits;
     }
@@ -98,12 +124,12 @@ class DryingStall {
     // (the history's row there).
     void restoreFromHistory(double nextCheck, double refTime, double refLiquid, double refSize) {
         nextCheck_ = nextCheck, refTime_ = refTime, refLiquid_ = refLiquid;
-        refSize_ = refSize, hasReference_ = true, stalled_ = false;
+        refSize_ = refSize, hasReference_ = true, stalled_ = dryGranule_ = false;
     }
     // A restart with no reference to go by: the next check takes it, and the window after that
     // is the first judged. (A reference taken at the restart would judge a window cut short.)
     void restoreWithoutReference(double nextCheck) {
-        nextCheck_ = nextCheck, hasReference_ = false, stalled_ = false;
+        nextCheck_ = nextCheck, hasReference_ = false, stalled_ = dryGranule_ = false;
     }
 
   private:
@@ -114,7 +140,7 @@ class DryingStall {
     DryingStallLimits limits_;
     double nextCheck_ = 0;
     double refTime_ = 0, refLiquid_ = 0, refSize_ = 0;
-    bool hasReference_ = false, stalled_ = false;
+    bool hasReference_ = false, stalled_ = false, dryGranule_ = false;
     double lossFraction_ = 0, shrinkageFraction_ = 0, span_ = 0;
 };
 

@@ -4,7 +4,7 @@
 # granule of three particles in contact, in the gas clear of the tiny drop, has none of it; a
 # granule inside the drop has most of the drop's once its particles have gathered, and never
 # more than the liquid left. (Where a drop met a wall, it tells when the granule dried while
-# films stayed on the walls.)
+# films stayed on the walls.) The stall check uses it to end a run on a dry, settled granule.
 set -euo pipefail
 granula=$1; src=$2; out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -50,6 +50,54 @@ g = json.load(open(d + "/granule.json"))
 last = list(csv.DictReader(open(d + "/history.csv")))[-1]
 assert abs(g["liquid_at_granule"] - float(last["liquid_at_granule"])) <= 1e-5 * g["liquid_at_granule"], (g, last)
 PY
+# analyze of the last snapshot takes it from the history row of that time: the run's own value
+# is removed first, so that it cannot fill in.
+sed -i '/"liquid_at_granule"/d' "$out/in/granule.json"
 "$granula" analyze "$out/in" > /dev/null 2>&1
-python3 -c "import json, sys; g = json.load(open(sys.argv[1])); sys.exit(not g['liquid_at_granule'] > 0)" "$out/in/granule.json"
+python3 - "$out/in" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+g = json.load(open(d + "/granule.json"))
+last = list(csv.DictReader(open(d + "/history.csv")))[-1]
+assert abs(g["liquid_at_granule"] - float(last["liquid_at_granule"])) <= 1e-5 * g["liquid_at_granule"], (g, last)
+PY
+# A history without the column (a run of an earlier version): no figure, rather than a wrong one.
+cut -d, -f1-28 "$out/in/history.csv" > "$out/h.csv" && mv "$out/h.csv" "$out/in/history.csv"
+sed -i '/"liquid_at_granule"/d' "$out/in/granule.json"
+"$granula" analyze "$out/in" > /dev/null 2>&1
+if grep -q '"liquid_at_granule"' "$out/in/granule.json"; then echo "liquid_at_granule from nowhere"; exit 1; fi
+# With the stall check, a dry granule whose size has settled ends the run at a window's end
+# though the drop still loses more than the liquid limit (here 10^-6 of itself a window):
+# drying.end_when_granule_dry. Off, the run goes on to its end time, and the ended run restarted
+# with it off goes on from its checkpoint to the same rows.
+loose=(--set drying.stall_window=0.1 --set drying.stall_liquid_loss=1e-6 --set drying.stall_shrinkage=0.002)
+"$granula" run "$out/gas.toml" -o "$out/d" --threads 1 "${loose[@]}" > "$out/dlog.txt"
+grep -q "^the granule is dry and settled: over the last 0.0002 s its radius of gyration moved by .* of itself (below drying.stall_shrinkage = 0.002), and less than drying.end_liquid_fraction = 0.001 of the drop's liquid lies within a cell of it. 70.70 % of the drop's liquid is left, 0 % of that in the cells along the box's walls; it lost 0.164 of itself over that span." "$out/dlog.txt" ||
+  { cat "$out/dlog.txt"; exit 1; }
+grep -q "^stalled (the granule dry) at t = 4.0000e-04 s" "$out/dlog.txt"
+grep -q '"stalled": 1,' "$out/d/granule.json" && grep -q '"granule_dry": 1,' "$out/d/granule.json"
+grep -q '"dry": 0,' "$out/d/granule.json"
+"$granula" run "$out/gas.toml" -o "$out/doff" --threads 1 "${loose[@]}" \
+  --set drying.end_when_granule_dry=false --set simulation.end_time=6e-4 > "$out/dofflog.txt"
+grep -q "^end time reached at t = 6.0000e-04 s" "$out/dofflog.txt" || { cat "$out/dofflog.txt"; exit 1; }
+grep -q '"stalled": 0,' "$out/doff/granule.json"
+if grep -q '"granule_dry"' "$out/doff/granule.json"; then echo "granule_dry with the check off"; exit 1; fi
+"$granula" run "$out/d/case.toml" --restart --threads 1 --set drying.end_when_granule_dry=false \
+  --set simulation.end_time=6e-4 > "$out/drelog.txt"
+grep -q "^end time reached at t = 6.0000e-04 s" "$out/drelog.txt" || { cat "$out/drelog.txt"; exit 1; }
+cmp "$out/d/history.csv" "$out/doff/history.csv" || { diff "$out/d/history.csv" "$out/doff/history.csv" | head; exit 1; }
+# A study's report says how it ended.
+cat > "$out/study.toml" <<'TOML'
+[study]
+base = "gas.toml"
+[fixed]
+"drying.stall_window" = 0.1
+"drying.stall_liquid_loss" = 1e-6
+"drying.stall_shrinkage" = 0.002
+[[rows]]
+"particles.cohesion_wet" = 75e3
+TOML
+"$granula" sweep "$out/study.toml" -o "$out/s" --threads 1 > /dev/null
+grep -q "| stalled, the granule dry and settled, with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
+  { cat "$out/s/REPORT.md"; exit 1; }
 echo "liquid at granule ok"

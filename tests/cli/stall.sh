@@ -21,10 +21,11 @@ grep -q "granula run $out/straight/case.toml --restart --set drying.stall_window
 grep -q '"dry": 0' "$out/straight/granule.json"
 grep -q '"stalled": 1' "$out/straight/granule.json"
 # Where the liquid left is: the message gives the granule's share as granule.json has it (a
-# tiny drop clear of the walls: all of it within a cell of the granule, to the per cent).
+# tiny drop clear of the walls: most of it within a cell of the granule).
 at=$(sed -n 's/^  "liquid_at_granule": \(.*\),$/\1/p' "$out/straight/granule.json")
 left=$(sed -n 's/^  "liquid_left": \(.*\),$/\1/p' "$out/straight/granule.json")
 share=$(python3 -c "print(f'{100 * float(\"$at\") / float(\"$left\"):.0f}')")
+test "$share" -ge 50 && test "$share" -le 100 || { echo "share $share"; exit 1; }
 grep -q "0 % of the liquid left lies in the cells along the box's walls and $share % within a cell of the granule" "$out/log.txt" ||
   { echo "share $share"; grep "drying stalled" "$out/log.txt"; exit 1; }
 # The run ended on a history row, and wrote its last snapshot there.
@@ -111,7 +112,9 @@ grep -q "^dry at t = " "$out/on.txt"
 grep -q '"dry": 1' "$out/straight/granule.json"
 if grep -q '"stalled"' "$out/straight/granule.json"; then echo "stalled written with the check off"; exit 1; fi
 
-# A sweep reports the stalled run as one, with the liquid it left, and as a granule.
+# A sweep reports the stalled run as one, with the liquid it left, and as a granule. (The
+# dry-granule end is off: the tiny drop flings a satellite droplet clear of its granule, and the
+# run with the tight liquid limit would end on it, not dry.)
 cp "$c" "$out/tiny.toml"
 cat > "$out/study.toml" <<'TOML'
 [study]
@@ -121,6 +124,7 @@ base = "tiny.toml"
 [fixed]
 "drying.stall_window" = 0.1
 "drying.stall_shrinkage" = 0.002
+"drying.end_when_granule_dry" = false
 TOML
 "$granula" sweep "$out/study.toml" -o "$out/s" -j 2 --threads 1 > "$out/slog.txt"
 grep -q "^stall_liquid_loss-1.0,stalled," "$out/s/results.csv" || { cat "$out/s/results.csv"; exit 1; }
