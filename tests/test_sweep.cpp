@@ -55,7 +55,19 @@ TEST(SweepProgress, TheLastProgressLineOfARunsLogCounts) {
     const auto cutLog =
         writeLog("granula_test_sweep_cut.txt", std::string(5000, 'h') + "\n" + line + pad);
     EXPECT_EQ(lastProgressFraction(cutLog), 0.0);
-    for (const auto* f : {&file, &tty, &longLog, &cutLog}) std::filesystem::remove(*f);
+    // A try appended to an earlier try's log: only what it wrote past `after` counts, nothing
+    // until its first progress line there.
+    const std::string earlier = "granula 0.1.0\nt = 1.0e-01 s   40.0 %  liquid 60.0 %  elapsed "
+                                "9s  ETA 14s\nblow-up at fluid step 12\n";
+    const auto appended = writeLog("granula_test_sweep_appended.txt", earlier + "granula 0.1.0\n");
+    EXPECT_NEAR(lastProgressFraction(appended), 0.4, 1e-12);
+    EXPECT_EQ(lastProgressFraction(appended, earlier.size()), 0.0);
+    const auto more =
+        writeLog("granula_test_sweep_appended.txt",
+                 earlier + "t = 1.1e-01 s   41.0 %  liquid 59.0 %  elapsed 1s  ETA 2s\n");
+    EXPECT_NEAR(lastProgressFraction(more, earlier.size()), 0.41, 1e-12);
+    EXPECT_EQ(lastProgressFraction(more, 1u << 20), 0.0); // past the end
+    for (const auto* f : {&file, &tty, &longLog, &cutLog, &appended}) std::filesystem::remove(*f);
 }
 
 // The parser reads what the writer writes: a change to one shows here.

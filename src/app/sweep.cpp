@@ -404,6 +404,15 @@ int runSweep(const Study& st, const SweepOptions& o) {
         shareOf[todo[k]] = k;
     }
     std::map<pid_t, std::size_t> running;
+    // Where each run's log stood when its try started: it appends to an earlier try's, whose
+    // last progress line is not this try's work (a run that failed before printing any would
+    // have counted it).
+    std::map<std::size_t, std::uintmax_t> logStart;
+    auto logSize = [](const std::filesystem::path& f) -> std::uintmax_t {
+        std::error_code ec;
+        const auto n = std::filesystem::file_size(f, ec);
+        return ec ? 0 : n;
+    };
     std::set<std::size_t> retried; // runs given their second try in this sweep
     std::size_t next = 0, finished = 0, failed = 0;
     auto noProcess = [&](std::size_t index, const char* what) {
@@ -417,6 +426,7 @@ int runSweep(const Study& st, const SweepOptions& o) {
             const auto& run = st.runs[todo[next]];
             const auto rd = o.outputDir / run.name;
             std::filesystem::create_directories(rd);
+            logStart[todo[next]] = logSize(rd / "log.txt");
             const pid_t pid = spawn(exe, runArguments(st, run, rd, threads), rd / "log.txt");
             if (pid > 0)
                 running[pid] = todo[next];
@@ -433,8 +443,8 @@ int runSweep(const Study& st, const SweepOptions& o) {
             std::this_thread::sleep_for(std::chrono::milliseconds(250));
             double done = double(finished);
             for (const auto& [child, index] : running) {
-                const double f =
-                    lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt");
+                const double f = lastProgressFraction(o.outputDir / st.runs[index].name / "log.txt",
+                                                      logStart[index]);
                 done += f;
                 SweepShare& sh = shares[shareOf[index]];
                 sh.now = std::max(sh.before, f);

@@ -52,18 +52,21 @@ double progressFractionOf(const std::string& line) {
     }
 }
 
-double lastProgressFraction(const std::filesystem::path& log) {
+double lastProgressFraction(const std::filesystem::path& log, std::uintmax_t after) {
     std::ifstream in(log, std::ios::binary);
     if (!in) return 0.0;
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
-    const std::streamoff from = std::max<std::streamoff>(0, size - 4096); // lines ~120 chars
+    if (std::streamoff(after) >= size) return 0.0;
+    const std::streamoff last4k = std::max<std::streamoff>(0, size - 4096); // lines ~120 chars
+    const std::streamoff from = std::max(last4k, std::streamoff(after));
     in.seekg(from);
     std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::replace(tail.begin(), tail.end(), '\r', '\n');
     // Read from inside the file, the first line is a fragment: its "liquid 37.3 %" could pass
-    // for the fraction.
-    if (from > 0) tail.erase(0, std::min(tail.size(), tail.find('\n')));
+    // for the fraction. (Not from `after`: there the new try's first line starts.)
+    if (from > 0 && from != std::streamoff(after))
+        tail.erase(0, std::min(tail.size(), tail.find('\n')));
     double frac = 0.0;
     std::istringstream lines(tail);
     std::string line;

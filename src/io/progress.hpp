@@ -2,6 +2,7 @@
 // One progress line for long runs: simulated time, % done, rates and ETA. On a terminal it is
 // redrawn in place; in a log (CI, batch jobs) a new line is printed every few seconds instead.
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -46,7 +47,9 @@ std::string progressLine(const std::string& where, double fraction, const std::s
 double progressFractionOf(const std::string& line);
 // The fraction the last progress line of a log reports (its last 4 KiB, carriage returns
 // taken as line ends, as a terminal's redrawn line leaves them), 0 where it has printed none
-// yet or there is no log: the sweep counts its runs in flight by it.
-double lastProgressFraction(const std::filesystem::path& log);
+// yet or there is no log: the sweep counts its runs in flight by it. `after`: only what was
+// written past that offset counts (a run that appends to the log of an earlier try has printed
+// nothing of its own until its first line there).
+double lastProgressFraction(const std::filesystem::path& log, std::uintmax_t after = 0);
 
 } // namespace granula
