@@ -124,7 +124,11 @@ double granuleRadiusOfGyration(const std::vector<Vec3>& xAll, const std::vector<
     std::vector<Vec3> x;
     std::vector<double> r;
     for (auto i : largestCluster(xAll, rAll)) x.push_back(xAll[i]), r.push_back(rAll[i]);
-    return radiusOfGyration(x, centreOfMass(x, r));
+    return clusterRadiusOfGyration(x, r);
+}
+
+double clusterRadiusOfGyration(const std::vector<Vec3>& x, const std::vector<double>& r) {
+    return x.empty() ? 0.0 : radiusOfGyration(x, centreOfMass(x, r));
 }
 
 double unionVolume(const std::vector<Vec3>& x, const std::vector<double>& r) {

@@ -17,6 +17,8 @@ std::vector<std::uint32_t> largestCluster(const std::vector<Vec3>& x, const std:
 // gives it, and nothing else: cheap enough for every row of a run's history. Neither the strays
 // nor the granule's travel through the box move it.
 double granuleRadiusOfGyration(const std::vector<Vec3>& x, const std::vector<double>& r);
+// The same of spheres that are the cluster already (largestCluster's).
+double clusterRadiusOfGyration(const std::vector<Vec3>& x, const std::vector<double>& r);
 
 // Volume of the union of the spheres: the sum of their volumes minus the lens of every
 // overlapping pair (triple overlaps are neglected: they need overlaps beyond ~r/3 around one

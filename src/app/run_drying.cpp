@@ -318,6 +318,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             pc += p.position[i], pm += p.mass[i] * p.velocity[i];
         if (p.size()) pc = pc * (1.0 / double(p.size()));
         const Vec3 lc = fluid.liquidCentre(), m = fluid.momentum() + pm;
+        const auto granule = run.granule();
         history.row({fluid.time(),
                      run.liquidLeft(),
                      fluid.liquidVolume(),
@@ -344,9 +345,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      double(fluid.steps()),
                      double(dem.steps()),
                      fluid.stableTimeStep(),
-                     run.granuleRadiusOfGyration(),
+                     granule.radiusOfGyration,
                      run.liquidOnWalls(),
-                     run.liquidAtGranule()});
+                     granule.liquidAtGranule});
         if (budget) {
             const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();
@@ -419,7 +420,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         dem.recordNextForces();
         dem.computeForces();
         record(true);
-        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.granuleRadiusOfGyration());
+        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.granule().radiusOfGyration);
     }
     installStopHandler();
     Progress progress(endTime);
@@ -473,10 +474,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         if (onHistoryTime && stall.due(fluid.time())) {
             // A dry granule: none of the liquid within a cell of it, once it is the granule (a
             // few particles in contact early on, or strays dry on a wall, are not).
-            double share = 0;
+            const auto granule = run.granule();
             const bool granuleDry =
-                endWhenGranuleDry && run.liquidAtGranule(&share) < endLiquid && share >= 0.5;
-            stall.check(fluid.time(), run.liquidLeft(), run.granuleRadiusOfGyration(), granuleDry);
+                endWhenGranuleDry && granule.liquidAtGranule < endLiquid && granule.share >= 0.5;
+            stall.check(fluid.time(), run.liquidLeft(), granule.radiusOfGyration, granuleDry);
         }
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
@@ -509,7 +510,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     progress.finish();
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
-    if (stall.stalled() && stall.dryGranule() && !dry()) {
+    const double atGranule = run.granule().liquidAtGranule;
+    if (stall.dryGranule() && !dry()) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
                    "moved by {:.2g} of itself (below drying.stall_shrinkage = {:g}), and less "
@@ -537,8 +539,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
             stall.shrinkageFraction(), stall.limits().shrinkage,
             run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
-            run.liquidLeft() > 0 ? 100 * run.liquidAtGranule() / run.liquidLeft() : 0.0,
-            o.outputDir.string());
+            run.liquidLeft() > 0 ? 100 * atGranule / run.liquidLeft() : 0.0, o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()             ? "dry"
@@ -566,9 +567,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         o.outputDir, dem.particles().position, dem.particles().radius,
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
                  stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt,
-                 run.liquidOnWalls(), run.liquidAtGranule(),
+                 run.liquidOnWalls(), atGranule,
                  stall.enabled() && endWhenGranuleDry
-                     ? std::optional<bool>(stall.stalled() && stall.dryGranule() && !dry())
+                     ? std::optional<bool>(stall.dryGranule() && !dry())
                      : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});

@@ -283,27 +283,27 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         if (notDryYet(r)) ++notDry;
         if (stalled(r)) ++stalledRuns;
     }
+    // The word for one run or for several.
+    auto one = [](std::size_t n, const char* singular, const char* plural) {
+        return n == 1 ? singular : plural;
+    };
     std::ofstream md(dir / "REPORT.md");
     md << "# " << st.title << "\n\n"
        << fmt::format("Study `{}` on base case `{}`: {} runs, {} finished{}{}.\n\n",
                       st.file.string(), st.baseCase.string(), st.runs.size(), done,
-                      notDry == 1 ? std::string(" (1 of them not dry: it reached its end time "
-                                                "first, and its figures are not a granule's)")
-                      : notDry    ? fmt::format(" ({} of them not dry: they reached their end "
-                                                   "time first, and their figures are not a "
-                                                   "granule's)",
-                                                notDry)
-                                  : std::string(),
-                      stalledRuns == 1
-                          ? std::string(" (1 of them stalled: its drying stopped with liquid "
-                                        "left, and its granule is measured as it stood; an open "
-                                        "marker in the figure)")
-                      : stalledRuns ? fmt::format(" ({} of them stalled: their drying stopped "
-                                                  "with liquid left, and their granule is "
-                                                  "measured as it stood; open markers in the "
-                                                  "figure)",
-                                                  stalledRuns)
-                                    : std::string());
+                      notDry ? fmt::format(" ({} of them not dry: {} reached {} end time first, "
+                                           "and {} figures are not a granule's)",
+                                           notDry, one(notDry, "it", "they"),
+                                           one(notDry, "its", "their"), one(notDry, "its", "their"))
+                             : std::string(),
+                      stalledRuns
+                          ? fmt::format(" ({} of them stalled: {} drying stopped with liquid "
+                                        "left, and {} granule is measured as it stood; {} in the "
+                                        "figure)",
+                                        stalledRuns, one(stalledRuns, "its", "their"),
+                                        one(stalledRuns, "its", "their"),
+                                        one(stalledRuns, "an open marker", "open markers"))
+                          : std::string());
     if (!st.runs.empty() && !st.fixed.empty()) {
         md << "Set in every run:";
         for (const auto& [k, v] : st.runs[0].values)
@@ -481,11 +481,10 @@ int runSweep(const Study& st, const SweepOptions& o) {
             }
         ++finished;
         SweepShare& share = shares[shareOf[it->second]];
-        if (ok)
+        if (ok) {
             share.now = 1;
-        else
+        } else {
             share.failed = true;
-        if (!ok) {
             ++failed;
             fmt::print("\nrun {} failed (see {})\n", run.name,
                        (o.outputDir / run.name / "log.txt").string());

@@ -249,18 +249,17 @@ double DryingRun::meanDistanceToCentre() const {
     return x.empty() ? 0.0 : d / double(x.size());
 }
 
-double DryingRun::liquidAtGranule(double* granuleShare) const {
+DryingRun::Granule DryingRun::granule() const {
     const auto& p = dem_->particles();
     std::vector<Vec3> x;
     std::vector<double> r;
     for (auto i : largestCluster(p.position, p.radius))
         x.push_back(p.position[i]), r.push_back(p.radius[i]);
-    if (granuleShare) *granuleShare = p.size() ? double(x.size()) / double(p.size()) : 0.0;
-    return fluid_->liquidVolumeNear(x, r) / initialVolume_;
-}
-
-double DryingRun::granuleRadiusOfGyration() const {
-    return granula::granuleRadiusOfGyration(dem_->particles().position, dem_->particles().radius);
+    Granule g;
+    g.radiusOfGyration = clusterRadiusOfGyration(x, r);
+    g.liquidAtGranule = fluid_->liquidVolumeNear(x, r) / initialVolume_;
+    g.share = p.size() ? double(x.size()) / double(p.size()) : 0.0;
+    return g;
 }
 
 } // namespace granula

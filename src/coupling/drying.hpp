@@ -59,16 +59,19 @@ class DryingRun {
     double liquidLeft() const { return fluid_->liquidVolume() / initialVolume_; }
     // The part of it in the cells along the box's walls (FluidSolver::liquidVolumeOnWalls).
     double liquidOnWalls() const { return fluid_->liquidVolumeOnWalls() / initialVolume_; }
-    // The part of it that still wets the granule (the largest contact cluster, MODEL.md §5):
-    // in the cells within a particle radius and a cell of its particles. Where a drop met a
-    // wall it falls to nothing while films stay there: when the granule itself dried.
-    // `granuleShare`, where given, receives the cluster's share of the particles: early in a
-    // drying, before the network forms, the largest cluster is a few particles.
-    double liquidAtGranule(double* granuleShare = nullptr) const;
     double meanDistanceToCentre() const;
-    // The largest contact cluster's radius of gyration (MODEL.md §5): the granule's size, which
-    // neither the strays nor the granule's travel through the box change.
-    double granuleRadiusOfGyration() const;
+    // The granule (the largest contact cluster, MODEL.md §5) now, its cluster found once:
+    // - its radius of gyration, the granule's size, which neither the strays nor the granule's
+    //   travel through the box change;
+    // - the part of the liquid left that still wets it, in the cells within a particle radius
+    //   and a cell of its particles (of the initial volume). Where a drop met a wall it falls
+    //   to nothing while films stay there: when the granule itself dried;
+    // - its share of the particles: early in a drying, before the network forms, the largest
+    //   cluster is a few particles.
+    struct Granule {
+        double radiusOfGyration = 0, liquidAtGranule = 0, share = 0;
+    };
+    Granule granule() const;
     // Momentum balance of the last step: the particles' coupling force summed over particles
     // and averaged over the sub-steps, and the force density handed to the fluid summed over
     // the grid (times the cell volume). They are equal and opposite. With the drag on, both

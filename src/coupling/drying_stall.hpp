@@ -39,7 +39,7 @@ class DryingStall {
     bool due(double t) const { return enabled() && t >= nextCheck_ * (1 - 1e-12); }
     // At the end of a window (and once at the start of the run, for the first window's
     // start): has the run stalled since the last check? Then the next window starts at t.
-    // `granuleDry`: no liquid wets the granule any more (DryingRun::liquidAtGranule); the
+    // `granuleDry`: no liquid wets the granule any more (DryingRun::granule); the
     // run then ends once its size has settled, however fast the liquid elsewhere goes.
     bool check(double t, double liquidLeft, double granuleSize, bool granuleDry = false) {
         if (!enabled()) return false;

@@ -6,17 +6,14 @@
 set -euo pipefail
 granula=$1; src=$2; out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+# A study of one run: FILE BASE KEY VALUE.
+one_row_study() { printf '[study]\nbase = "%s"\n[[rows]]\n"%s" = %s\n' "$2" "$3" "$4" > "$1"; }
 # The tiny drop under a gravity no step the capillary limit allows can carry: it blows up on
 # its first step, before any checkpoint, at any solver.cfl (the first step starts at rest), so
 # the second try starts again and fails too.
 sed -e 's/^\[fluid\]$/[fluid]\ngravity = [0.0, 0.0, -1e7]/' "$src/tests/cases/tiny_drop.toml" > "$out/heavy.toml"
 grep -q "^gravity = " "$out/heavy.toml"
-cat > "$out/study.toml" <<'TOML'
-[study]
-base = "heavy.toml"
-[[rows]]
-"particles.cohesion_wet" = 75e3
-TOML
+one_row_study "$out/study.toml" heavy.toml particles.cohesion_wet 75e3
 set +e
 "$granula" sweep "$out/study.toml" -o "$out/s" --threads 1 > "$out/log.txt" 2>&1
 rc=$?
@@ -55,12 +52,7 @@ test "$(grep -c "blow-up at fluid step" "$out/n/cohesion_wet-75000.0/log.txt")" 
 # the particles into each other and into the walls within 0.1 ms at any step.
 sed -e 's/^cohesion_wet = 75e3$/cohesion_wet = 3e7/' "$src/tests/cases/tiny_drop.toml" > "$out/sticky.toml"
 grep -q "^cohesion_wet = 3e7$" "$out/sticky.toml"
-cat > "$out/sticky_study.toml" <<'TOML'
-[study]
-base = "sticky.toml"
-[[rows]]
-"particles.cohesion_dry" = 150e3
-TOML
+one_row_study "$out/sticky_study.toml" sticky.toml particles.cohesion_dry 150e3
 set +e
 "$granula" sweep "$out/sticky_study.toml" -o "$out/o" --threads 1 > "$out/olog.txt" 2>&1
 set -e
@@ -74,12 +66,7 @@ grep -q "run cohesion_dry-150000.0 failed" "$out/olog.txt"
 # interrupt) and whose case was made to blow up from there. The sweep resumes it from the
 # checkpoint, and the second try starts from that checkpoint again, with the smaller step.
 sed -e 's/^end_time = 0.02/end_time = 3e-4/' "$src/tests/cases/tiny_drop.toml" > "$out/light.toml"
-cat > "$out/resumed.toml" <<'TOML'
-[study]
-base = "light.toml"
-[[rows]]
-"particles.cohesion_wet" = 75e3
-TOML
+one_row_study "$out/resumed.toml" light.toml particles.cohesion_wet 75e3
 "$granula" sweep "$out/resumed.toml" -o "$out/c" --threads 1 > /dev/null
 run="$out/c/cohesion_wet-75000.0"
 test -f "$run/checkpoint.bin" && rm "$run/granule.json"
