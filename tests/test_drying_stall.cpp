@@ -148,10 +148,10 @@ TEST(DryingStall, ARestartChecksAtTheSameTimesWithTheSameReference) {
     EXPECT_EQ(restored.restore({1.0, 2.0}), DryingStall::Restored::No);
     // A state of the earlier layout, whose size was the particles' mean distance: not restored.
     auto earlier = atRow400;
-    earlier.pop_back();
+    earlier.resize(12);
     EXPECT_EQ(DryingStall(l).restore(earlier), DryingStall::Restored::No);
     auto otherMeasure = atRow400;
-    otherMeasure.back() = 0;
+    otherMeasure[12] = 0;
     EXPECT_EQ(DryingStall(l).restore(otherMeasure), DryingStall::Restored::No);
 }
 
@@ -223,4 +223,134 @@ TEST(DryingStall, ADryGranuleThatHasSettledEndsThoughTheFilmsStillDry) {
     ASSERT_EQ(plain.restore(slow.state()), DryingStall::Restored::Exactly);
     plain.forgetDryGranule();
     EXPECT_TRUE(plain.stalled());
+}
+
+namespace {
+// A granule struck by the flow: its size fluctuates by `a` of itself about a trend from history
+// row to row, with no period that the windows' ends could share (sin of 1.3 rows).
+double fluctuating(long row, double a, double trendPerSecond = 0) {
+    const double t = double(row) * kHistory;
+    return 2e-4 * (1 - trendPerSecond * t + a * std::sin(1.3 * double(row)));
+}
+
+// As run(), with the size sampled on every history row between the checks, as a run does.
+Outcome runSampled(DryingStall s, const std::function<double(double)>& liquid,
+                   const std::function<double(long)>& size, long rows = 2000) {
+    s.check(0.0, liquid(0.0), size(0));
+    for (long k = 1; k <= rows; ++k) {
+        const double t = double(k) * kHistory;
+        if (!s.due(t)) {
+            s.sample(size(k));
+            continue;
+        }
+        if (s.check(t, liquid(t), size(k))) return {true, t};
+    }
+    return {false, double(rows) * kHistory};
+}
+
+double slowTail(double t) {
+    return 0.03 * std::exp(-0.1 * t);
+} // 1.2 % a window
+} // namespace
+
+// The dry 10 sigma0 study granule: its size moved by 1.5e-4 of itself from row to row with no
+// trend, where the limit is 1e-4. Sampled between the checks, the spread of those changes
+// (0.86 a for this fluctuation) widens the limit and the first window judged stalls; judged by
+// the two window ends alone, that window (a change of 1.77e-4) goes on.
+TEST(DryingStall, AGranuleThatOnlyFluctuatesSettles) {
+    const double a = 2e-4;
+    auto size = [&](long k) { return fluctuating(k, a); };
+    const Outcome o = runSampled(DryingStall(kDefault), slowTail, size);
+    ASSERT_TRUE(o.stalled);
+    EXPECT_NEAR(o.time, kDefault.window, 1e-12);
+    DryingStall s(kDefault);
+    s.check(0.0, slowTail(0.0), size(0));
+    for (long k = 1; k < 120; ++k) s.sample(size(k));
+    const double spread = s.spread(); // of 119 changes; the check adds the 120th
+    EXPECT_NEAR(spread, 2 * std::sin(0.65) / std::sqrt(2.0) * a, 0.05 * a);
+    ASSERT_TRUE(s.check(kDefault.window, slowTail(kDefault.window), size(120)));
+    EXPECT_NEAR(s.shrinkageFraction(), a * std::abs(std::sin(156.0)), 1e-9);
+    EXPECT_NEAR(s.allowance(), 1e-4 + 2 * spread, 0.02 * a);
+    EXPECT_EQ(s.spread(), 0.0); // the next window starts afresh
+    DryingStall unsampled(kDefault);
+    unsampled.check(0.0, slowTail(0.0), size(0));
+    EXPECT_FALSE(unsampled.check(kDefault.window, slowTail(kDefault.window), size(120)));
+}
+
+// The same fluctuation on a granule that still shrinks by 2e-3 a window (0.8 % of that from
+// row to row, no spread): it goes on to the end; so does a steady shrinkage of 2e-4 a window
+// without fluctuation, twice the limit.
+TEST(DryingStall, AShrinkageAboveTheLimitGoesOnThroughTheFluctuation) {
+    const double perSecond = 2e-3 / kDefault.window;
+    EXPECT_FALSE(runSampled(DryingStall(kDefault), slowTail, [&](long k) {
+                     return fluctuating(k, 2e-4, perSecond);
+                 }).stalled);
+    EXPECT_FALSE(runSampled(DryingStall(kDefault), slowTail, [&](long k) {
+                     return fluctuating(k, 0.0, 0.1 * perSecond);
+                 }).stalled);
+}
+
+// A lump of particles that joins the granule in one row moves its size by 5e-3: over the 120
+// rows of the window that spreads the changes by 5e-3/sqrt(120), a tenth of the jump, and the
+// window goes on; the window after, without the jump, stalls.
+TEST(DryingStall, ALumpThatJoinsInOneRowIsAChangeNotAFluctuation) {
+    // Shrinking by 1 % over the first window, then still but for the lump.
+    auto size = [](long k) {
+        return 2e-4 * (k < 120 ? 1 + 1e-2 * double(120 - k) / 120 : 1.0) * (k >= 150 ? 1.005 : 1.0);
+    };
+    const Outcome o = runSampled(DryingStall(kDefault), slowTail, size);
+    ASSERT_TRUE(o.stalled);
+    EXPECT_NEAR(o.time, 3 * kDefault.window, 1e-12);
+}
+
+// Below ten rows in a window there is no spread to go by: the limit alone.
+TEST(DryingStall, AWindowOfAFewRowsHasNoSpread) {
+    DryingStall s(kDefault);
+    s.check(0.0, 0.03, fluctuating(0, 2e-4));
+    for (long k = 1; k <= 9; ++k) s.sample(fluctuating(k, 2e-4));
+    EXPECT_EQ(s.spread(), 0.0); // nine changes
+    s.sample(fluctuating(10, 2e-4));
+    EXPECT_GT(s.spread(), 0.0); // ten
+    // A window's end of nine changes judges by the limit alone.
+    DryingStall few(DryingStallLimits{9 * kHistory, 0.1, 1e-4});
+    few.check(0.0, 0.03, 2e-4);
+    for (long k = 1; k < 9; ++k) few.sample(fluctuating(k, 2e-4));
+    EXPECT_FALSE(few.check(9 * kHistory, 0.03, 2e-4 * (1 + 1.5e-4)));
+    EXPECT_EQ(few.allowance(), 0.0); // nothing stalled: none recorded
+}
+
+// A restart within a window goes on with the spread of its rows so far: from the state, or,
+// from a state without it (an earlier version's), from the window's rows given again. Either
+// way it stalls where the run in one piece does, with the same numbers.
+TEST(DryingStall, ARestartKeepsTheWindowsSpread) {
+    auto size = [](long k) { return fluctuating(k, 2e-4); };
+    DryingStall straight(kDefault);
+    straight.check(0.0, slowTail(0.0), size(0));
+    std::vector<double> mid;
+    std::vector<double> rowsSinceCheck;
+    for (long k = 1; k <= 60; ++k) straight.sample(size(k)), rowsSinceCheck.push_back(size(k));
+    mid = straight.state();
+    ASSERT_EQ(mid.size(), 18u);
+    auto finish = [&](DryingStall s) {
+        for (long k = 61; k < 120; ++k) s.sample(size(k));
+        const bool stalled = s.check(kDefault.window, slowTail(kDefault.window), size(120));
+        return std::vector<double>{double(stalled), s.allowance(), s.shrinkageFraction()};
+    };
+    const auto expected = finish(straight);
+    ASSERT_EQ(expected[0], 1.0);
+    DryingStall fromState(kDefault);
+    ASSERT_EQ(fromState.restore(mid), DryingStall::Restored::Exactly);
+    EXPECT_TRUE(fromState.hasSpread());
+    EXPECT_EQ(finish(fromState), expected);
+    auto earlier = mid;
+    earlier.resize(13);
+    DryingStall fromRows(kDefault);
+    ASSERT_EQ(fromRows.restore(earlier), DryingStall::Restored::Exactly);
+    EXPECT_FALSE(fromRows.hasSpread());
+    EXPECT_EQ(fromRows.referenceTime(), 0.0);
+    fromRows.restartSpread(rowsSinceCheck);
+    const auto again = finish(fromRows);
+    EXPECT_EQ(again[0], 1.0);
+    EXPECT_NEAR(again[1], expected[1], 1e-15);
+    EXPECT_EQ(again[2], expected[2]);
 }

@@ -156,3 +156,18 @@ TEST(Analyze, ReadsTheSnapshotsTimeAndTheNearestHistoryRow) {
     EXPECT_FALSE(historyValueAt(csv, "missing", 0.02));
     EXPECT_FALSE(historyValueAt("no_such_file.csv", "liquid_left", 0.02));
 }
+
+// The rows after a stall check up to a restart, on the history's own times (not a row an end
+// time wrote between them), which the check's spread is rebuilt from.
+TEST(Analyze, ReadsAColumnOnTheHistorysTimesWithinASpan) {
+    const auto csv = writeLog("history_column_test.csv",
+                              "time,liquid_left,granule_radius_of_gyration\n0.001,1,10\n"
+                              "0.002,0.9,11\n0.0025,0.85,99\n0.003,0.8,12\n0.004,0.7,13\n"
+                              "0.005,0.6,14\n");
+    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 1e-3),
+              (std::vector<double>{11, 12, 13}));
+    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 0),
+              (std::vector<double>{11, 99, 12, 13}));
+    EXPECT_TRUE(historyColumnIn(csv, "missing", 0.0, 1.0, 1e-3).empty());
+    EXPECT_TRUE(historyColumnIn(csv, "liquid_left", 0.005, 1.0, 1e-3).empty());
+}

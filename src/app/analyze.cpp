@@ -102,21 +102,37 @@ std::optional<double> historyValueAt(const std::filesystem::path& csv, const std
     return best;
 }
 
+namespace {
+// Times are sums of the interval, written to 10 digits: within 1e-8 of themselves of a
+// multiple (a row an end time wrote lies a step or more away).
+bool onHistoryTime(double time, double every) {
+    return every <= 0 || std::abs(time - std::round(time / every) * every) <= 1e-8 * time;
+}
+} // namespace
+
 std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
                                                 const std::vector<std::string>& columns, double t0,
                                                 double t1, double every) {
     std::optional<std::vector<double>> found;
     forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
         if (time < t0 * (1 - 1e-12) || time > t1 * (1 + 1e-12)) return true;
-        // Times are sums of the interval, written to 10 digits: within 1e-8 of themselves of a
-        // multiple (a row an end time wrote lies a step or more away).
-        if (every > 0 && std::abs(time - std::round(time / every) * every) > 1e-8 * time)
-            return true;
+        if (!onHistoryTime(time, every)) return true;
         found = std::vector<double>{time};
         found->insert(found->end(), v.begin(), v.end());
         return false;
     });
     return found;
+}
+
+std::vector<double> historyColumnIn(const std::filesystem::path& csv, const std::string& column,
+                                    double t0, double t1, double every) {
+    std::vector<double> values;
+    forEachHistoryRow(csv, {column}, [&](double time, const std::vector<double>& v) {
+        if (time <= t0 * (1 + 1e-12) || time > t1 * (1 + 1e-12)) return true;
+        if (onHistoryTime(time, every)) values.push_back(v[0]);
+        return true;
+    });
+    return values;
 }
 
 namespace {

@@ -25,6 +25,11 @@ std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv
                                                 const std::vector<std::string>& columns, double t0,
                                                 double t1, double every = 0);
 
+// The values of `column` on the rows of history.csv whose time lies in (t0, t1] (within 1e-12)
+// and on a multiple of `every`, in order; empty if there is none or the column is absent.
+std::vector<double> historyColumnIn(const std::filesystem::path& csv, const std::string& column,
+                                    double t0, double t1, double every);
+
 struct AnalyzeOptions {
     std::filesystem::path runDir;
     std::filesystem::path snapshot;  // empty: the run's last one

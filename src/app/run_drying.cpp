@@ -221,6 +221,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 fmt::print("note: the stall limits changed: the drying is judged by them at the "
                            "next check\n");
             }
+            // A state without the window's spread (an earlier version's, or from the history):
+            // the window's rows so far, from the history.
+            if (!stall.hasSpread())
+                stall.restartSpread(historyColumnIn(o.outputDir / "history.csv",
+                                                    "granule_radius_of_gyration",
+                                                    stall.referenceTime(), t, histEvery));
             if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
@@ -307,7 +313,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         writeGridVti(file, g, d);
     };
     DryingStepReport last;
-    auto record = [&](bool snapshot) {
+    // `rowGranule`: the granule of this state, where the caller has it already.
+    auto record = [&](bool snapshot, std::optional<DryingRun::Granule> rowGranule = {}) {
         const auto& d = dem.diagnostics();
         const Vec3 fc = run.lastCouplingForce();
         // Where the drop and its particles are, and the momentum of both together: a drop
@@ -318,7 +325,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             pc += p.position[i], pm += p.mass[i] * p.velocity[i];
         if (p.size()) pc = pc * (1.0 / double(p.size()));
         const Vec3 lc = fluid.liquidCentre(), m = fluid.momentum() + pm;
-        const auto granule = run.granule();
+        const auto granule = rowGranule ? *rowGranule : run.granule();
         history.row({fluid.time(),
                      run.liquidLeft(),
                      fluid.liquidVolume(),
@@ -471,19 +478,27 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
         lastLoss = std::max(0.0, leftBefore - run.liquidLeft());
         // On the history's rows: a step that ends the run so records its own forces' diagnostics.
-        if (onHistoryTime && stall.due(fluid.time())) {
-            // A dry granule: none of the liquid within a cell of it, once it is the granule (a
-            // few particles in contact early on, or strays dry on a wall, are not).
-            const auto granule = run.granule();
-            const bool granuleDry =
-                endWhenGranuleDry && granule.liquidAtGranule < endLiquid && granule.share >= 0.5;
-            stall.check(fluid.time(), run.liquidLeft(), granule.radiusOfGyration, granuleDry);
+        // Each of them gives the stall check the granule's size, and the window's last its end.
+        std::optional<DryingRun::Granule> rowGranule;
+        if (onHistoryTime && stall.enabled()) {
+            rowGranule = run.granule();
+            if (stall.due(fluid.time())) {
+                // A dry granule: none of the liquid within a cell of it, once it is the granule
+                // (a few particles in contact early on, or strays dry on a wall, are not).
+                const bool granuleDry = endWhenGranuleDry &&
+                                        rowGranule->liquidAtGranule < endLiquid &&
+                                        rowGranule->share >= 0.5;
+                stall.check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
+                            granuleDry);
+            } else {
+                stall.sample(rowGranule->radiusOfGyration);
+            }
         }
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
         if (hist || out) {
-            record(out);
+            record(out, rowGranule);
             while (nextHist <= fluid.time() * (1 + 1e-12)) nextHist += histEvery;
             while (nextOut <= fluid.time() * (1 + 1e-12)) nextOut += outEvery;
         }
@@ -511,16 +526,26 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
     const double atGranule = run.granule().liquidAtGranule;
+    // The limit the granule's size stayed within: the shrinkage limit, widened by the size's
+    // own fluctuation over the window (coupling/drying_stall.hpp).
+    auto allowanceText = [&] {
+        const double limit = stall.limits().shrinkage;
+        if (!(stall.allowance() > limit * (1 + 1e-9)))
+            return fmt::format("drying.stall_shrinkage = {:g}", limit);
+        return fmt::format("{:.2g}: drying.stall_shrinkage = {:g} plus twice the spread of its "
+                           "changes from history row to row over the window",
+                           stall.allowance(), limit);
+    };
     if (stall.dryGranule() && !dry()) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
-                   "moved by {:.2g} of itself (below drying.stall_shrinkage = {:g}), and less "
+                   "moved by {:.2g} of itself (below {}), and less "
                    "than drying.end_liquid_fraction = {:g} of the drop's liquid lies within a "
                    "cell of it. {:.2f} % of the drop's liquid is left, {:.0f} % of that in the "
                    "cells along the box's walls{}; it lost {:.3g} of itself over that span. The "
                    "granule is measured as it stands; granula run {}/case.toml --restart --set "
                    "drying.end_when_granule_dry=false goes on.\n",
-                   stall.span(), stall.shrinkageFraction(), stall.limits().shrinkage, endLiquid,
+                   stall.span(), stall.shrinkageFraction(), allowanceText(), endLiquid,
                    100 * run.liquidLeft(), 100 * onWalls,
                    onWalls >= 0.5 ? ", films where the drop met them" : "", stall.lossFraction(),
                    o.outputDir.string());
@@ -529,7 +554,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
             "the granule's radius of gyration moved by {:.2g} of itself "
-            "(below drying.stall_shrinkage = {:g}). {:.0f} % of the liquid left lies in the "
+            "(below {}). {:.0f} % of the liquid left lies in the "
             "cells along the box's walls and {:.0f} % within a cell of the granule. The paper's "
             "evaporation removes liquid only where its "
             "surface is convex (MODEL.md eq. 12): a concave film, on a wall where the drop met "
@@ -537,7 +562,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
             "the end time.\n",
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
-            stall.shrinkageFraction(), stall.limits().shrinkage,
+            stall.shrinkageFraction(), allowanceText(),
             run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
             run.liquidLeft() > 0 ? 100 * atGranule / run.liquidLeft() : 0.0, o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
