@@ -240,7 +240,7 @@ Outcome runSampled(DryingStall s, const std::function<double(double)>& liquid,
     for (long k = 1; k <= rows; ++k) {
         const double t = double(k) * kHistory;
         if (!s.due(t)) {
-            s.sample(size(k));
+            s.sample(t, size(k));
             continue;
         }
         if (s.check(t, liquid(t), size(k))) return {true, t};
@@ -251,48 +251,68 @@ Outcome runSampled(DryingStall s, const std::function<double(double)>& liquid,
 double slowTail(double t) {
     return 0.03 * std::exp(-0.1 * t);
 } // 1.2 % a window
+
+// The standard error of a least-squares line's change over n equally spaced rows with
+// independent scatter of standard deviation sigma: sigma sqrt(12 (n - 1) / (n (n + 1))).
+double lineChangeError(double sigma, long n) {
+    return sigma * std::sqrt(12.0 * double(n - 1) / (double(n) * double(n + 1)));
+}
 } // namespace
 
 // The dry 10 sigma0 study granule: its size moved by 1.5e-4 of itself from row to row with no
-// trend, where the limit is 1e-4. Sampled between the checks, the spread of those changes
-// (0.86 a for this fluctuation) widens the limit and the first window judged stalls; judged by
-// the two window ends alone, that window (a change of 1.77e-4) goes on.
+// trend, where the limit is 1e-4 (here a scatter of a/sqrt 2 = 1.06e-4 a row). The line fitted
+// through the window's 121 rows moves by far less than the limit, its standard error is that of
+// independent scatter, and with twice that the change stays below the limit: the first window
+// judged stalls. Judged by its two ends alone, that window (a change of 1.33e-4) goes on.
 TEST(DryingStall, AGranuleThatOnlyFluctuatesSettles) {
-    const double a = 2e-4;
+    const double a = 1.5e-4;
     auto size = [&](long k) { return fluctuating(k, a); };
     const Outcome o = runSampled(DryingStall(kDefault), slowTail, size);
     ASSERT_TRUE(o.stalled);
     EXPECT_NEAR(o.time, kDefault.window, 1e-12);
     DryingStall s(kDefault);
     s.check(0.0, slowTail(0.0), size(0));
-    for (long k = 1; k < 120; ++k) s.sample(size(k));
-    const double spread = s.spread(); // of 119 changes; the check adds the 120th
-    EXPECT_NEAR(spread, 2 * std::sin(0.65) / std::sqrt(2.0) * a, 0.05 * a);
-    ASSERT_TRUE(s.check(kDefault.window, slowTail(kDefault.window), size(120)));
-    EXPECT_NEAR(s.shrinkageFraction(), a * std::abs(std::sin(156.0)), 1e-9);
-    EXPECT_NEAR(s.allowance(), 1e-4 + 2 * spread, 0.02 * a);
-    EXPECT_EQ(s.spread(), 0.0); // the next window starts afresh
+    for (long k = 1; k < 120; ++k) s.sample(double(k) * kHistory, size(k));
+    s.sample(kDefault.window, size(120));
+    const auto line = s.trend(kDefault.window);
+    ASSERT_TRUE(line);
+    EXPECT_NEAR(line->standardError, lineChangeError(a / std::sqrt(2.0), 121),
+                0.05 * lineChangeError(a / std::sqrt(2.0), 121));
+    EXPECT_LT(std::abs(line->change) + 2 * line->standardError, 1e-4);
+    DryingStall judged(kDefault);
+    judged.check(0.0, slowTail(0.0), size(0));
+    for (long k = 1; k < 120; ++k) judged.sample(double(k) * kHistory, size(k));
+    ASSERT_TRUE(judged.check(kDefault.window, slowTail(kDefault.window), size(120)));
+    EXPECT_EQ(judged.fittedRows(), 121.0);
+    EXPECT_NEAR(judged.standardError(), line->standardError, 1e-15);
+    EXPECT_NEAR(judged.shrinkageFraction(), std::abs(line->change), 1e-15);
+    EXPECT_FALSE(judged.trend(kDefault.window)); // the next window starts afresh
     DryingStall unsampled(kDefault);
     unsampled.check(0.0, slowTail(0.0), size(0));
     EXPECT_FALSE(unsampled.check(kDefault.window, slowTail(kDefault.window), size(120)));
+    EXPECT_NEAR(std::abs(size(120) / size(0) - 1), a * std::abs(std::sin(156.0)), 1e-12);
 }
 
-// The same fluctuation on a granule that still shrinks by 2e-3 a window (0.8 % of that from
-// row to row, no spread): it goes on to the end; so does a steady shrinkage of 2e-4 a window
-// without fluctuation, twice the limit.
+// A granule that still shrinks goes on through the fluctuation: at 2e-3 and at 3e-4 a window;
+// without the fluctuation at twice the limit. A shrinkage of 3e-5 a window stalls (with twice
+// its standard error, 4.4e-5, below the limit). A size that jumps about by 1e-3 a row with no
+// trend is not known to be still to the limit (a standard error of 2.2e-4): it goes on.
 TEST(DryingStall, AShrinkageAboveTheLimitGoesOnThroughTheFluctuation) {
-    const double perSecond = 2e-3 / kDefault.window;
-    EXPECT_FALSE(runSampled(DryingStall(kDefault), slowTail, [&](long k) {
-                     return fluctuating(k, 2e-4, perSecond);
-                 }).stalled);
-    EXPECT_FALSE(runSampled(DryingStall(kDefault), slowTail, [&](long k) {
-                     return fluctuating(k, 0.0, 0.1 * perSecond);
-                 }).stalled);
+    const double perWindow = 1.0 / kDefault.window;
+    auto shrinking = [&](double change, double a) {
+        return runSampled(DryingStall(kDefault), slowTail,
+                          [=](long k) { return fluctuating(k, a, change * perWindow); });
+    };
+    EXPECT_FALSE(shrinking(2e-3, 2e-4).stalled);
+    EXPECT_FALSE(shrinking(3e-4, 1e-4).stalled);
+    EXPECT_FALSE(shrinking(2e-4, 0.0).stalled);
+    EXPECT_TRUE(shrinking(3e-5, 1e-4).stalled);
+    EXPECT_FALSE(shrinking(0.0, 1e-3).stalled);
 }
 
-// A lump of particles that joins the granule in one row moves its size by 5e-3: over the 120
-// rows of the window that spreads the changes by 5e-3/sqrt(120), a tenth of the jump, and the
-// window goes on; the window after, without the jump, stalls.
+// A lump of particles that joins the granule in one row moves its size by 5e-3: the line
+// through the window's rows moves by about as much, and the window goes on; the window after,
+// without the jump, stalls.
 TEST(DryingStall, ALumpThatJoinsInOneRowIsAChangeNotAFluctuation) {
     // Shrinking by 1 % over the first window, then still but for the lump.
     auto size = [](long k) {
@@ -303,54 +323,65 @@ TEST(DryingStall, ALumpThatJoinsInOneRowIsAChangeNotAFluctuation) {
     EXPECT_NEAR(o.time, 3 * kDefault.window, 1e-12);
 }
 
-// Below ten rows in a window there is no spread to go by: the limit alone.
-TEST(DryingStall, AWindowOfAFewRowsHasNoSpread) {
-    DryingStall s(kDefault);
-    s.check(0.0, 0.03, fluctuating(0, 2e-4));
-    for (long k = 1; k <= 9; ++k) s.sample(fluctuating(k, 2e-4));
-    EXPECT_EQ(s.spread(), 0.0); // nine changes
-    s.sample(fluctuating(10, 2e-4));
-    EXPECT_GT(s.spread(), 0.0); // ten
-    // A window's end of nine changes judges by the limit alone.
-    DryingStall few(DryingStallLimits{9 * kHistory, 0.1, 1e-4});
-    few.check(0.0, 0.03, 2e-4);
-    for (long k = 1; k < 9; ++k) few.sample(fluctuating(k, 2e-4));
-    EXPECT_FALSE(few.check(9 * kHistory, 0.03, 2e-4 * (1 + 1.5e-4)));
-    EXPECT_EQ(few.allowance(), 0.0); // nothing stalled: none recorded
+// Below ten rows in a window, its start and end included, there is no line: its two ends are
+// compared against the limit. Rows alternating by 5e-4 about a still size, the window's ends
+// alike: nine rows stall by the ends; ten go on by the line, whose standard error is far above
+// the limit.
+TEST(DryingStall, AWindowOfAFewRowsComparesItsEnds) {
+    auto size = [](long k) { return 2e-4 * (1 + (k % 2 ? 5e-4 : -5e-4)); };
+    auto window = [&](long rows) {
+        DryingStall s(DryingStallLimits{double(rows - 1) * kHistory, 0.1, 1e-4});
+        s.check(0.0, 0.03, size(0));
+        for (long k = 1; k < rows - 1; ++k) s.sample(double(k) * kHistory, size(k));
+        const bool hasLine = bool(s.trend(double(rows - 1) * kHistory));
+        const bool stalled = s.check(double(rows - 1) * kHistory, 0.03, size(0));
+        return std::pair{hasLine, stalled};
+    };
+    EXPECT_EQ(window(9), std::pair(false, true));
+    EXPECT_EQ(window(10), std::pair(false, false)); // the check's own row makes the tenth
 }
 
-// A restart within a window goes on with the spread of its rows so far: from the state, or,
-// from a state without it (an earlier version's), from the window's rows given again. Either
-// way it stalls where the run in one piece does, with the same numbers.
-TEST(DryingStall, ARestartKeepsTheWindowsSpread) {
-    auto size = [](long k) { return fluctuating(k, 2e-4); };
+// A restart within a window goes on with the fit of its rows so far: from the state, or, from
+// a state without it (an earlier version's 13 numbers, or the 18 of a layout without the fit),
+// from the window's rows given again. Either way it stalls where the run in one piece does,
+// with the same numbers.
+TEST(DryingStall, ARestartKeepsTheWindowsFit) {
+    auto size = [](long k) { return fluctuating(k, 1e-4); };
     DryingStall straight(kDefault);
     straight.check(0.0, slowTail(0.0), size(0));
-    std::vector<double> mid;
-    std::vector<double> rowsSinceCheck;
-    for (long k = 1; k <= 60; ++k) straight.sample(size(k)), rowsSinceCheck.push_back(size(k));
-    mid = straight.state();
-    ASSERT_EQ(mid.size(), 18u);
+    std::vector<double> times, sizes;
+    for (long k = 1; k <= 60; ++k) {
+        straight.sample(double(k) * kHistory, size(k));
+        times.push_back(double(k) * kHistory), sizes.push_back(size(k));
+    }
+    const auto mid = straight.state();
+    ASSERT_EQ(mid.size(), 21u);
     auto finish = [&](DryingStall s) {
-        for (long k = 61; k < 120; ++k) s.sample(size(k));
+        for (long k = 61; k < 120; ++k) s.sample(double(k) * kHistory, size(k));
         const bool stalled = s.check(kDefault.window, slowTail(kDefault.window), size(120));
-        return std::vector<double>{double(stalled), s.allowance(), s.shrinkageFraction()};
+        return std::vector<double>{double(stalled), s.standardError(), s.shrinkageFraction(),
+                                   s.fittedRows()};
     };
     const auto expected = finish(straight);
     ASSERT_EQ(expected[0], 1.0);
     DryingStall fromState(kDefault);
     ASSERT_EQ(fromState.restore(mid), DryingStall::Restored::Exactly);
-    EXPECT_TRUE(fromState.hasSpread());
+    EXPECT_TRUE(fromState.hasFit());
     EXPECT_EQ(finish(fromState), expected);
-    auto earlier = mid;
-    earlier.resize(13);
-    DryingStall fromRows(kDefault);
-    ASSERT_EQ(fromRows.restore(earlier), DryingStall::Restored::Exactly);
-    EXPECT_FALSE(fromRows.hasSpread());
-    EXPECT_EQ(fromRows.referenceTime(), 0.0);
-    fromRows.restartSpread(rowsSinceCheck);
-    const auto again = finish(fromRows);
-    EXPECT_EQ(again[0], 1.0);
-    EXPECT_NEAR(again[1], expected[1], 1e-15);
-    EXPECT_EQ(again[2], expected[2]);
+    for (std::size_t layout : {13u, 18u}) {
+        auto earlier = mid;
+        earlier.resize(layout);
+        DryingStall fromRows(kDefault);
+        ASSERT_EQ(fromRows.restore(earlier), DryingStall::Restored::Exactly);
+        EXPECT_FALSE(fromRows.hasFit());
+        fromRows.restartFit(times, sizes);
+        EXPECT_EQ(finish(fromRows), expected) << layout;
+    }
+    // From the history (no state): the reference row's time, then the rows after it.
+    DryingStall fromHistory(kDefault);
+    fromHistory.restoreFromHistory(kDefault.window, 0.0, slowTail(0.0), size(0));
+    EXPECT_FALSE(fromHistory.hasFit());
+    EXPECT_EQ(fromHistory.referenceTime(), 0.0);
+    fromHistory.restartFit(times, sizes);
+    EXPECT_EQ(finish(fromHistory), expected);
 }

@@ -157,17 +157,27 @@ TEST(Analyze, ReadsTheSnapshotsTimeAndTheNearestHistoryRow) {
     EXPECT_FALSE(historyValueAt("no_such_file.csv", "liquid_left", 0.02));
 }
 
-// The rows after a stall check up to a restart, on the history's own times (not a row an end
-// time wrote between them), which the check's spread is rebuilt from.
-TEST(Analyze, ReadsAColumnOnTheHistorysTimesWithinASpan) {
+// The rows a run wrote on its history's times, as its loop counts them (the stall check's fit
+// is rebuilt from them after a restart): a row that reaches the next history time counts,
+// also one a short step took just past it (0.0030004), and that time moves past it; a row
+// written between them (0.0025, for a snapshot) does not. Times to 10 digits, within 1e-9.
+TEST(Analyze, ReadsTheRowsOnTheHistorysTimesAsTheRunCountsThem) {
     const auto csv = writeLog("history_column_test.csv",
-                              "time,liquid_left,granule_radius_of_gyration\n0.001,1,10\n"
-                              "0.002,0.9,11\n0.0025,0.85,99\n0.003,0.8,12\n0.004,0.7,13\n"
-                              "0.005,0.6,14\n");
-    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 1e-3),
-              (std::vector<double>{11, 12, 13}));
-    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 0),
+                              "time,liquid_left,granule_radius_of_gyration\n0,1,9\n0.001,1,10\n"
+                              "0.002,0.9,11\n0.0025,0.85,99\n0.0030004,0.8,12\n"
+                              "0.003999999999,0.7,13\n0.005,0.6,14\n");
+    const auto c = historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 1e-3);
+    EXPECT_EQ(c.value, (std::vector<double>{11, 12, 13}));
+    EXPECT_EQ(c.time, (std::vector<double>{0.002, 0.0030004, 0.003999999999}));
+    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", 0.001, 0.004, 0).value,
               (std::vector<double>{11, 99, 12, 13}));
-    EXPECT_TRUE(historyColumnIn(csv, "missing", 0.0, 1.0, 1e-3).empty());
-    EXPECT_TRUE(historyColumnIn(csv, "liquid_left", 0.005, 1.0, 1e-3).empty());
+    EXPECT_TRUE(historyColumnIn(csv, "missing", 0.0, 1.0, 1e-3).value.empty());
+    EXPECT_TRUE(historyColumnIn(csv, "liquid_left", 0.005, 1.0, 1e-3).value.empty());
+    // The first such row at or after a time: the one just past the multiple, not the next.
+    const auto row = historyRowIn(csv, {"liquid_left"}, 0.003, 1.0, 1e-3);
+    ASSERT_TRUE(row);
+    EXPECT_EQ(*row, (std::vector<double>{0.0030004, 0.8}));
+    const auto between = historyRowIn(csv, {"liquid_left"}, 0.0021, 1.0, 1e-3);
+    ASSERT_TRUE(between);
+    EXPECT_EQ((*between)[0], 0.0030004); // 0.0025 is not on the history's times
 }

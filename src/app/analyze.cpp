@@ -103,10 +103,18 @@ std::optional<double> historyValueAt(const std::filesystem::path& csv, const std
 }
 
 namespace {
-// Times are sums of the interval, written to 10 digits: within 1e-8 of themselves of a
-// multiple (a row an end time wrote lies a step or more away).
-bool onHistoryTime(double time, double every) {
-    return every <= 0 || std::abs(time - std::round(time / every) * every) <= 1e-8 * time;
+// The rows on the history's times (historyRowIn).
+bool forEachHistoryTimeRow(const std::filesystem::path& csv,
+                           const std::vector<std::string>& columns, double every,
+                           const std::function<bool(double, const std::vector<double>&)>& row) {
+    double next = every; // summed as the run sums it
+    return forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
+        if (every > 0) {
+            if (time < next * (1 - 1e-9)) return true;
+            while (next <= time * (1 + 1e-9)) next += every;
+        }
+        return row(time, v);
+    });
 }
 } // namespace
 
@@ -114,9 +122,8 @@ std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv
                                                 const std::vector<std::string>& columns, double t0,
                                                 double t1, double every) {
     std::optional<std::vector<double>> found;
-    forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
-        if (time < t0 * (1 - 1e-12) || time > t1 * (1 + 1e-12)) return true;
-        if (!onHistoryTime(time, every)) return true;
+    forEachHistoryTimeRow(csv, columns, every, [&](double time, const std::vector<double>& v) {
+        if (time < t0 * (1 - 1e-9) || time > t1 * (1 + 1e-9)) return true;
         found = std::vector<double>{time};
         found->insert(found->end(), v.begin(), v.end());
         return false;
@@ -124,15 +131,15 @@ std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv
     return found;
 }
 
-std::vector<double> historyColumnIn(const std::filesystem::path& csv, const std::string& column,
-                                    double t0, double t1, double every) {
-    std::vector<double> values;
-    forEachHistoryRow(csv, {column}, [&](double time, const std::vector<double>& v) {
-        if (time <= t0 * (1 + 1e-12) || time > t1 * (1 + 1e-12)) return true;
-        if (onHistoryTime(time, every)) values.push_back(v[0]);
+HistoryColumn historyColumnIn(const std::filesystem::path& csv, const std::string& column,
+                              double t0, double t1, double every) {
+    HistoryColumn c;
+    forEachHistoryTimeRow(csv, {column}, every, [&](double time, const std::vector<double>& v) {
+        if (time <= t0 * (1 + 1e-9) || time > t1 * (1 + 1e-9)) return true;
+        c.time.push_back(time), c.value.push_back(v[0]);
         return true;
     });
-    return values;
+    return c;
 }
 
 namespace {

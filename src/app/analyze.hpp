@@ -17,18 +17,25 @@ std::optional<double> snapshotTime(const std::filesystem::path& pvd,
 std::optional<double> historyValueAt(const std::filesystem::path& csv, const std::string& column,
                                      double t);
 
-// The first row of history.csv whose time lies in [t0, t1] (within 1e-12 of either end), and,
-// where `every` > 0, on a multiple of it (the history's own times, not a row a run wrote at its
-// end time): its time, then the values of `columns`; none if there is no such row or a column
-// is absent.
+// The rows a run wrote on its history's times (multiples of `every`): a row counts where it
+// reaches the next such time, as the run's loop decides (a step cut no shorter than a tenth of
+// the stable one may end just past it), and that time moves past it; rows written between them,
+// for a snapshot or at the end, do not count. Times are read to the 10 digits they are written
+// with: within 1e-9 of themselves. `every` <= 0: every row counts.
+//
+// The first such row whose time lies in [t0, t1]: its time, then the values of `columns`; none
+// if there is no such row or a column is absent.
 std::optional<std::vector<double>> historyRowIn(const std::filesystem::path& csv,
                                                 const std::vector<std::string>& columns, double t0,
                                                 double t1, double every = 0);
 
-// The values of `column` on the rows of history.csv whose time lies in (t0, t1] (within 1e-12)
-// and on a multiple of `every`, in order; empty if there is none or the column is absent.
-std::vector<double> historyColumnIn(const std::filesystem::path& csv, const std::string& column,
-                                    double t0, double t1, double every);
+// The times and values of `column` on such rows whose time lies in (t0, t1], in order; empty if
+// there is none or the column is absent.
+struct HistoryColumn {
+    std::vector<double> time, value;
+};
+HistoryColumn historyColumnIn(const std::filesystem::path& csv, const std::string& column,
+                              double t0, double t1, double every);
 
 struct AnalyzeOptions {
     std::filesystem::path runDir;

@@ -221,12 +221,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 fmt::print("note: the stall limits changed: the drying is judged by them at the "
                            "next check\n");
             }
-            // A state without the window's spread (an earlier version's, or from the history):
+            // A state without the window's fit (an earlier version's, or from the history):
             // the window's rows so far, from the history.
-            if (!stall.hasSpread())
-                stall.restartSpread(historyColumnIn(o.outputDir / "history.csv",
-                                                    "granule_radius_of_gyration",
-                                                    stall.referenceTime(), t, histEvery));
+            if (!stall.hasFit()) {
+                const auto rows =
+                    historyColumnIn(o.outputDir / "history.csv", "granule_radius_of_gyration",
+                                    stall.referenceTime(), t, histEvery);
+                stall.restartFit(rows.time, rows.value);
+            }
             if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
@@ -491,7 +493,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 stall.check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
                             granuleDry);
             } else {
-                stall.sample(rowGranule->radiusOfGyration);
+                stall.sample(fluid.time(), rowGranule->radiusOfGyration);
             }
         }
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
@@ -526,35 +528,37 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
     const double atGranule = run.granule().liquidAtGranule;
-    // The limit the granule's size stayed within: the shrinkage limit, widened by the size's
-    // own fluctuation over the window (coupling/drying_stall.hpp).
-    auto allowanceText = [&] {
+    // How far the granule's size moved over the span: along the line fitted through the
+    // window's history rows, with twice the fit's standard error below the shrinkage limit
+    // (coupling/drying_stall.hpp); or between the span's ends.
+    auto movedText = [&] {
         const double limit = stall.limits().shrinkage;
-        if (!(stall.allowance() > limit * (1 + 1e-9)))
-            return fmt::format("drying.stall_shrinkage = {:g}", limit);
-        return fmt::format("{:.2g}: drying.stall_shrinkage = {:g} plus twice the spread of its "
-                           "changes from history row to row over the window",
-                           stall.allowance(), limit);
+        if (!(stall.fittedRows() > 0))
+            return fmt::format("moved by {:.2g} of itself (below drying.stall_shrinkage = {:g})",
+                               stall.shrinkageFraction(), limit);
+        return fmt::format("moved by {:.2g} of itself along a line fitted through its {:.0f} "
+                           "history rows, with a standard error of {:.2g} (that change and "
+                           "twice its error below drying.stall_shrinkage = {:g})",
+                           stall.shrinkageFraction(), stall.fittedRows(), stall.standardError(),
+                           limit);
     };
     if (stall.dryGranule() && !dry()) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
-                   "moved by {:.2g} of itself (below {}), and less "
+                   "{}, and less "
                    "than drying.end_liquid_fraction = {:g} of the drop's liquid lies within a "
                    "cell of it. {:.2f} % of the drop's liquid is left, {:.0f} % of that in the "
                    "cells along the box's walls{}; it lost {:.3g} of itself over that span. The "
                    "granule is measured as it stands; granula run {}/case.toml --restart --set "
                    "drying.end_when_granule_dry=false goes on.\n",
-                   stall.span(), stall.shrinkageFraction(), allowanceText(), endLiquid,
-                   100 * run.liquidLeft(), 100 * onWalls,
+                   stall.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * onWalls,
                    onWalls >= 0.5 ? ", films where the drop met them" : "", stall.lossFraction(),
                    o.outputDir.string());
     } else if (stall.stalled() && !dry())
         fmt::print(
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
-            "the granule's radius of gyration moved by {:.2g} of itself "
-            "(below {}). {:.0f} % of the liquid left lies in the "
+            "the granule's radius of gyration {}. {:.0f} % of the liquid left lies in the "
             "cells along the box's walls and {:.0f} % within a cell of the granule. The paper's "
             "evaporation removes liquid only where its "
             "surface is convex (MODEL.md eq. 12): a concave film, on a wall where the drop met "
@@ -562,8 +566,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
             "the end time.\n",
             stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
-            stall.shrinkageFraction(), allowanceText(),
-            run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
+            movedText(), run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
             run.liquidLeft() > 0 ? 100 * atGranule / run.liquidLeft() : 0.0, o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",

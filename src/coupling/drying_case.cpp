@@ -32,8 +32,8 @@ void declareDryingKeys(Schema& s) {
         .defaultsTo(0.1);
     s.real("drying.stall_shrinkage", "",
            "a window in which the granule's radius of gyration moves by less than this "
-           "fraction of itself, plus twice the spread of its changes from history row to row "
-           "over the window (its own fluctuation), may be stalled")
+           "fraction of itself may be stalled: the change of a line fitted through its history "
+           "rows over the window, with twice the fit's standard error")
         .range(0.0, 1.0, true, false)
         .defaultsTo(1e-4);
     s.text("coupling.reaction_weights",

@@ -15,13 +15,18 @@
 //
 // A granule still struck by the flow fluctuates about its size: the dry 10σ0, ω_wet/ω_dry = 0.1
 // study run's radius of gyration moved by 1.5·10⁻⁴ of itself (standard deviation) from history
-// row to row for 0.4 s, with no trend, where the limit is 10⁻⁴: whether it stalled at a window's
-// end was a coin toss on two samples. So the size settles where it moved by less than the limit
-// plus twice the spread (standard deviation) of its row-to-row changes over the window, sampled
-// on the history's rows (`sample`). A steady shrinkage moves every row alike and has no spread;
-// a lump that joins the granule in one row spreads the changes by 1/√n of its jump over n rows,
-// far below the jump itself. Below kLeastRows rows a window has no spread.
+// row to row for 0.4 s, where the limit is 10⁻⁴: whether its two window ends lay within the limit
+// was a coin toss. So the size's change over a window is that of a straight line fitted by
+// least squares through the sizes on all the window's history rows (`sample`), and it settles
+// where that change plus twice its standard error is below the limit: the change is below the
+// limit with about 98 % confidence. The fits of that run's windows moved by 3–8·10⁻⁶, with
+// standard errors of 3–6·10⁻⁵ (about σ √(12/n) over n rows), where its window ends differed by
+// 1.2–4.8·10⁻⁴. A size that jumps about (the few particles of the largest cluster early in a
+// run) has a large standard error and does not settle; a lump that joins the granule in one row
+// moves the line by about its jump. Below kLeastRows rows a window has no fit: its two ends are
+// compared against the limit.
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace granula {
@@ -47,24 +52,23 @@ class DryingStall {
     // Whether the run at time t has reached the end of a window.
     bool due(double t) const { return enabled() && t >= nextCheck_ * (1 - 1e-12); }
     static constexpr long kLeastRows = 10;
-    // The granule's size on a history row between checks: its change since the last row goes
-    // into the window's spread.
-    void sample(double granuleSize) {
-        if (!enabled()) return;
-        if (lastSize_ > 0 && granuleSize > 0) {
-            // Welford's running mean and sum of squared deviations.
-            const double change = (granuleSize - lastSize_) / lastSize_;
-            ++rows_;
-            const double delta = change - meanChange_;
-            meanChange_ += delta / double(rows_);
-            squares_ += delta * (change - meanChange_);
-        }
-        lastSize_ = granuleSize;
+    // The granule's size on a history row at time t between checks, for the window's fit.
+    void sample(double t, double granuleSize) {
+        if (!enabled() || !hasReference_ || !(refSize_ > 0) || !std::isfinite(granuleSize)) return;
+        fit_.add(t - refTime_, granuleSize / refSize_ - 1.0);
     }
-    // The standard deviation of the row-to-row changes of the size (of itself) so far in this
-    // window; 0 below kLeastRows of them.
-    double spread() const {
-        return rows_ >= kLeastRows ? std::sqrt(std::max(0.0, squares_ / double(rows_))) : 0.0;
+    // The fitted line's change over the window so far (to time t), of the size at its start,
+    // and its standard error; none below kLeastRows rows.
+    struct Trend {
+        double change = 0, standardError = 0;
+    };
+    std::optional<Trend> trend(double t) const {
+        if (fit_.n < kLeastRows || !(fit_.ctt > 0)) return std::nullopt;
+        const double slope = fit_.cty / fit_.ctt;
+        const double residual = std::max(0.0, fit_.cyy - slope * fit_.cty);
+        const double slopeError = std::sqrt(residual / double(fit_.n - 2) / fit_.ctt);
+        const double span = t - refTime_;
+        return Trend{slope * span, slopeError * span};
     }
     // At the end of a window (and once at the start of the run, for the first window's
     // start): has the run stalled since the last check? Then the next window starts at t.
@@ -73,22 +77,26 @@ class DryingStall {
     // The window's end is its last row: call it instead of `sample` there.
     bool check(double t, double liquidLeft, double granuleSize, bool granuleDry = false) {
         if (!enabled()) return false;
-        sample(granuleSize);
-        const double allowance = limits_.shrinkage + 2.0 * spread();
-        const bool settled =
-            hasReference_ && std::abs(granuleSize - refSize_) < allowance * refSize_;
+        sample(t, granuleSize);
+        const auto line = trend(t);
+        const double change = !hasReference_ || !(refSize_ > 0) ? 0.0
+                              : line                            ? std::abs(line->change)
+                                     : std::abs(granuleSize - refSize_) / refSize_;
+        const double error = line ? line->standardError : 0.0;
+        const bool settled = hasReference_ && change + 2.0 * error < limits_.shrinkage;
         const bool slow =
             hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
         stalled_ = settled && (slow || granuleDry);
         dryGranule_ = stalled_ && !slow;
         if (stalled_) {
             lossFraction_ = (refLiquid_ - liquidLeft) / refLiquid_;
-            shrinkageFraction_ = std::abs(granuleSize - refSize_) / refSize_;
+            shrinkageFraction_ = change;
             span_ = t - refTime_;
-            allowance_ = allowance;
+            standardError_ = error;
+            fittedRows_ = line ? double(fit_.n) : 0.0;
         }
         refTime_ = t, refLiquid_ = liquidLeft, refSize_ = granuleSize, hasReference_ = true;
-        startSpread(granuleSize);
+        startFit();
         advancePast(t);
         return stalled_;
     }
@@ -104,16 +112,18 @@ class DryingStall {
     double lossFraction() const { return lossFraction_; }
     double shrinkageFraction() const { return shrinkageFraction_; }
     double span() const { return span_; }
-    // The limit the size's change was below: drying.stall_shrinkage plus twice the spread.
-    double allowance() const { return allowance_; }
+    // Of the stalled span's fit: the standard error of its change and the rows it went through
+    // (0 where the ends were compared).
+    double standardError() const { return standardError_; }
+    double fittedRows() const { return fittedRows_; }
     const DryingStallLimits& limits() const { return limits_; }
 
     // What the size is, in the state: 1, the granule's radius of gyration. (A state of 12
     // numbers, without it, was of the particles' mean distance to their centre: a restart from
     // it takes its reference again.) Whether it stalled is 1, or 2 where it ended on a dry
-    // granule. After those 13, the window's spread so far (the last row's size, the number of
-    // changes, their mean and sum of squared deviations) and the allowance of a stall; a state
-    // of 13 has none: the caller gives the window's rows again (restartSpread).
+    // granule. After those 13, the window's fit so far (rows, means, co-moments) and, of a
+    // stall, its standard error and fitted rows; a state of 13 numbers (or of 18, a layout that had
+    // no fit) has none: the caller gives the window's rows again (restartFit).
     static constexpr double kSizeMeasure = 1;
     // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
     // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
@@ -132,43 +142,48 @@ class DryingStall {
                 shrinkageFraction_,
                 span_,
                 kSizeMeasure,
-                lastSize_,
-                double(rows_),
-                meanChange_,
-                squares_,
-                allowance_};
+                double(fit_.n),
+                fit_.mt,
+                fit_.my,
+                fit_.ctt,
+                fit_.cty,
+                fit_.cyy,
+                standardError_,
+                fittedRows_};
     }
     enum class Restored { Exactly, NewLimits, No };
     // Exactly: as the checkpoint left it. NewLimits: the same windows, the stall judged again
     // at the next check by the new liquid and shrinkage limits. No: another window, another
     // measure of the size (or no state): the caller restores from the run's history
-    // (restoreFromHistory). `hasSpread()` says whether the state carried the window's spread.
+    // (restoreFromHistory). `hasFit()` says whether the state carried the window's fit.
     Restored restore(const std::vector<double>& s) {
-        if (!enabled() || (s.size() != 13 && s.size() != 18) || s[12] != kSizeMeasure ||
-            s[0] != limits_.window || !(s[3] > 0))
+        if (!enabled() || (s.size() != 13 && s.size() != 18 && s.size() != 21) ||
+            s[12] != kSizeMeasure || s[0] != limits_.window || !(s[3] > 0))
             return Restored::No;
-        startSpread(s[6]);
-        hasSpread_ = s.size() == 18;
-        if (hasSpread_)
-            lastSize_ = s[13], rows_ = long(s[14]), meanChange_ = s[15], squares_ = s[16],
-            allowance_ = s[17];
         nextCheck_ = s[3], refTime_ = s[4], refLiquid_ = s[5], refSize_ = s[6];
         hasReference_ = s[7] != 0;
+        startFit();
+        hasFit_ = s.size() == 21;
+        standardError_ = fittedRows_ = 0;
+        if (hasFit_) {
+            fit_ = {long(s[13]), s[14], s[15], s[16], s[17], s[18]};
+            standardError_ = s[19], fittedRows_ = s[20];
+        }
         const bool same = s[1] == limits_.liquidLoss && s[2] == limits_.shrinkage;
         stalled_ = same && s[8] != 0;
         dryGranule_ = stalled_ && s[8] == 2;
         lossFraction_ = s[9], shrinkageFraction_ = s[10], span_ = s[11];
-        if (!hasSpread_) allowance_ = limits_.shrinkage;
         return same ? Restored::Exactly : Restored::NewLimits;
     }
-    bool hasSpread() const { return hasSpread_; }
+    bool hasFit() const { return hasFit_; }
     double referenceTime() const { return refTime_; }
-    // A restore without the window's spread: the sizes on the history's rows after the last
-    // check up to the restart, in order (the row of the check itself left out).
-    void restartSpread(const std::vector<double>& sizesSinceCheck) {
-        startSpread(refSize_);
-        for (double size : sizesSinceCheck) sample(size);
-        hasSpread_ = true;
+    // A restore without the window's fit: the times and sizes of the history's rows after the
+    // last check up to the restart, in order (the row of the check itself left out).
+    void restartFit(const std::vector<double>& times, const std::vector<double>& sizes) {
+        startFit();
+        for (std::size_t i = 0; i < times.size() && i < sizes.size(); ++i)
+            sample(times[i], sizes[i]);
+        hasFit_ = true;
     }
     // The window ends a run from the start has passed by time t, 0 first, as it sums them.
     std::vector<double> windowEndsUpTo(double t) const {
@@ -180,23 +195,42 @@ class DryingStall {
     }
     // A restart without the state: the next check, and the run at the last check before it
     // (the history's row there).
-    // Then restartSpread with the rows after refTime.
+    // Then restartFit with the rows after refTime.
     void restoreFromHistory(double nextCheck, double refTime, double refLiquid, double refSize) {
         nextCheck_ = nextCheck, refTime_ = refTime, refLiquid_ = refLiquid;
         refSize_ = refSize, hasReference_ = true, stalled_ = dryGranule_ = false;
-        startSpread(refSize);
-        hasSpread_ = false;
+        startFit();
+        hasFit_ = false;
     }
     // A restart with no reference to go by: the next check takes it, and the window after that
     // is the first judged. (A reference taken at the restart would judge a window cut short.)
     void restoreWithoutReference(double nextCheck) {
         nextCheck_ = nextCheck, hasReference_ = false, stalled_ = dryGranule_ = false;
-        startSpread(0.0);
-        hasSpread_ = true; // nothing to give: the first check takes the reference
+        startFit();
+        hasFit_ = true; // nothing to give: the first check takes the reference
     }
 
   private:
-    void startSpread(double size) { lastSize_ = size, rows_ = 0, meanChange_ = squares_ = 0; }
+    // A least-squares line through (t, y), summed as the rows come (Welford's update of the
+    // means and co-moments; sums of squares would cancel).
+    struct Fit {
+        long n = 0;
+        double mt = 0, my = 0, ctt = 0, cty = 0, cyy = 0;
+        void add(double t, double y) {
+            ++n;
+            const double dt = t - mt, dy = y - my;
+            mt += dt / double(n);
+            my += dy / double(n);
+            ctt += dt * (t - mt);
+            cty += dt * (y - my);
+            cyy += dy * (y - my);
+        }
+    };
+    // The window starts at its reference row: its point (0, 0) is the fit's first.
+    void startFit() {
+        fit_ = Fit{};
+        if (hasReference_) fit_.add(0.0, 0.0);
+    }
     void advancePast(double t) {
         if (!enabled()) return;
         while (nextCheck_ <= t * (1 + 1e-12)) nextCheck_ += limits_.window;
@@ -206,9 +240,9 @@ class DryingStall {
     double refTime_ = 0, refLiquid_ = 0, refSize_ = 0;
     bool hasReference_ = false, stalled_ = false, dryGranule_ = false;
     double lossFraction_ = 0, shrinkageFraction_ = 0, span_ = 0;
-    double lastSize_ = 0, meanChange_ = 0, squares_ = 0, allowance_ = 0;
-    long rows_ = 0;
-    bool hasSpread_ = true;
+    Fit fit_;
+    double standardError_ = 0, fittedRows_ = 0;
+    bool hasFit_ = true;
 };
 
 } // namespace granula

@@ -61,6 +61,25 @@ if grep -q '"stalled"' "$out/old/granule.json"; then echo "stalled written with 
 "$granula" run "$out/old/case.toml" --restart --threads 2 "${loose[@]}" --set simulation.end_time=0.02 > "$out/olog.txt"
 grep -q "^stalled at t = 1.6000e-03 s" "$out/olog.txt"
 diff <(tail -1 "$out/straight/history.csv") <(tail -1 "$out/old/history.csv")
+# With a history row every 1e-5 s, 21 rows a window, the granule's change is that of a line
+# fitted through them, and the message says so. Stopped mid-window and restarted, from a
+# checkpoint that kept the window's fit or from one without the check's state (the fit rebuilt
+# from the history's rows), it stalls where the run in one piece does, with the same figures.
+# (Their histories part at round-off at the split: the end time 5e-4 is not the sum of fifty
+# 1e-5 history times.)
+fine=("${loose[@]}" --set output.history_interval=1e-5)
+"$granula" run "$c" -o "$out/fine" --threads 2 "${fine[@]}" > "$out/fine.txt" 2> /dev/null
+"$granula" run "$c" -o "$out/fine_split" --threads 2 "${fine[@]}" --set simulation.end_time=5e-4 > /dev/null 2>&1
+"$granula" run "$out/fine_split/case.toml" --restart --threads 2 --set simulation.end_time=0.02 > "$out/fine_split.txt" 2> /dev/null
+"$granula" run "$c" -o "$out/fine_old" --threads 2 --set drying.stall_window=0 --set output.history_interval=1e-5 --set simulation.end_time=5e-4 > /dev/null
+"$granula" run "$out/fine_old/case.toml" --restart --threads 2 "${fine[@]}" --set simulation.end_time=0.02 > "$out/fine_old.txt" 2> /dev/null
+message() { grep "^drying stalled" "$1" | sed 's/ The granule is measured.*//'; }
+for r in fine fine_split fine_old; do
+  grep -q "radius of gyration moved by .* of itself along a line fitted through its 21 history rows, with a standard error of .* (that change and twice its error below drying.stall_shrinkage = 0.002)" "$out/$r.txt" ||
+    { cat "$out/$r.txt"; exit 1; }
+  grep -q "^stalled at t = 1.6000e-03 s" "$out/$r.txt" || { cat "$out/$r.txt"; exit 1; }
+  diff <(message "$out/fine.txt") <(message "$out/$r.txt")
+done
 # A run of an earlier version, whose history has no granule size and whose checkpoint kept no
 # state, restarted off a window's end (the history's last row at 1.3e-3, the windows' ends at
 # multiples of 2e-4): the first window end after the restart takes the reference, and the run
