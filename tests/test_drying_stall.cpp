@@ -259,11 +259,11 @@ double lineChangeError(double sigma, long n) {
 }
 } // namespace
 
-// The dry 10 sigma0 study granule: its size moved by 1.5e-4 of itself from row to row with no
-// trend, where the limit is 1e-4 (here a scatter of a/sqrt 2 = 1.06e-4 a row). The line fitted
-// through the window's 121 rows moves by far less than the limit, its standard error is that of
-// independent scatter, and with twice that the change stays below the limit: the first window
-// judged stalls. Judged by its two ends alone, that window (a change of 1.33e-4) goes on.
+// The dry 10 sigma0 study granule: its size scattered by 1.4e-4 of itself about its mean with no
+// trend, where the limit is 1e-4 (here a sine of amplitude a, a scatter of a/sqrt 2 = 1.06e-4). The
+// line fitted through the window's 121 rows moves by far less than the limit, its standard error is
+// that of independent scatter, and with twice that the change stays below the limit: the first
+// window judged stalls. Judged by its two ends alone, that window (a change of 1.33e-4) goes on.
 TEST(DryingStall, AGranuleThatOnlyFluctuatesSettles) {
     const double a = 1.5e-4;
     auto size = [&](long k) { return fluctuating(k, a); };
@@ -290,7 +290,59 @@ TEST(DryingStall, AGranuleThatOnlyFluctuatesSettles) {
     DryingStall unsampled(kDefault);
     unsampled.check(0.0, slowTail(0.0), size(0));
     EXPECT_FALSE(unsampled.check(kDefault.window, slowTail(kDefault.window), size(120)));
-    EXPECT_NEAR(std::abs(size(120) / size(0) - 1), a * std::abs(std::sin(156.0)), 1e-12);
+}
+
+// The line's change and standard error against hand-computed ones: rows on an exact line move
+// by its change with no error; ten rows of 0, +e, -e, ... about a still size have the standard
+// error of their least-squares line (n - 2 degrees of freedom).
+TEST(DryingStall, TheLineThroughAWindowsRows) {
+    DryingStall s(kDefault);
+    s.check(0.0, 0.03, 2e-4);
+    for (long k = 1; k <= 50; ++k) s.sample(double(k) * kHistory, 2e-4 * (1 + 3e-5 * double(k)));
+    const auto exact = s.trend(50 * kHistory);
+    ASSERT_TRUE(exact);
+    EXPECT_NEAR(exact->change, 3e-5 * 50, 1e-15);
+    EXPECT_LT(exact->standardError, 1e-8 * exact->change); // round-off of the residual only
+    const double e = 1e-4;
+    std::vector<double> t, y;
+    DryingStall ten(kDefault);
+    ten.check(0.0, 0.03, 2e-4);
+    t.push_back(0.0), y.push_back(0.0);
+    for (long k = 1; k < 10; ++k) {
+        const double yk = k % 2 ? e : -e;
+        ten.sample(double(k) * kHistory, 2e-4 * (1 + yk));
+        t.push_back(double(k) * kHistory), y.push_back(yk);
+    }
+    // By hand: the slope, the residuals' sum of squares, the slope's standard error.
+    double mt = 0, my = 0;
+    for (int i = 0; i < 10; ++i) mt += t[i] / 10, my += y[i] / 10;
+    double stt = 0, sty = 0;
+    for (int i = 0; i < 10; ++i) stt += (t[i] - mt) * (t[i] - mt), sty += (t[i] - mt) * (y[i] - my);
+    const double b = sty / stt;
+    double rss = 0;
+    for (int i = 0; i < 10; ++i) rss += std::pow(y[i] - my - b * (t[i] - mt), 2);
+    const double span = 9 * kHistory;
+    const auto line = ten.trend(span);
+    ASSERT_TRUE(line);
+    EXPECT_NEAR(line->change, b * span, 1e-18);
+    EXPECT_NEAR(line->standardError, std::sqrt(rss / 8 / stt) * span, 1e-15);
+    EXPECT_GT(line->standardError, 0.5 * e); // far above a limit of 1e-4 / 2: not settled
+    EXPECT_FALSE(ten.check(span + kHistory, 0.03, 2e-4 * (1 + e)));
+}
+
+// A window whose reference size is nothing (the largest cluster a single particle, whose radius
+// of gyration is 0) or not a number does not settle, whatever the rows.
+TEST(DryingStall, NoSizeToGoByDoesNotSettle) {
+    for (double bad : {0.0, std::nan("")}) {
+        DryingStall s(kDefault);
+        s.check(0.0, 0.03, bad);
+        EXPECT_FALSE(s.check(kDefault.window, 0.03, bad)) << bad;
+        EXPECT_FALSE(s.check(2 * kDefault.window, 0.03, 2e-4)) << bad;
+        EXPECT_TRUE(s.check(3 * kDefault.window, 0.03, 2e-4)) << bad; // then a size: judged
+    }
+    DryingStall later(kDefault);
+    later.check(0.0, 0.03, 2e-4);
+    EXPECT_FALSE(later.check(kDefault.window, 0.03, std::nan("")));
 }
 
 // A granule that still shrinks goes on through the fluctuation: at 2e-3 and at 3e-4 a window;

@@ -180,4 +180,10 @@ TEST(Analyze, ReadsTheRowsOnTheHistorysTimesAsTheRunCountsThem) {
     const auto between = historyRowIn(csv, {"liquid_left"}, 0.0021, 1.0, 1e-3);
     ASSERT_TRUE(between);
     EXPECT_EQ((*between)[0], 0.0030004); // 0.0025 is not on the history's times
+    // The run's first row, at t = 0, is on them (a window's start before its first end).
+    const auto first = historyRowIn(csv, {"liquid_left"}, 0.0, 1.0, 1e-3);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(*first, (std::vector<double>{0.0, 1.0}));
+    EXPECT_EQ(historyColumnIn(csv, "granule_radius_of_gyration", -1.0, 0.002, 1e-3).value,
+              (std::vector<double>{9, 10, 11}));
 }

@@ -107,7 +107,10 @@ namespace {
 bool forEachHistoryTimeRow(const std::filesystem::path& csv,
                            const std::vector<std::string>& columns, double every,
                            const std::function<bool(double, const std::vector<double>&)>& row) {
-    double next = every; // summed as the run sums it
+    // Summed as the run sums it, from its first row at t = 0 (0 + every is every). The run
+    // moves its next history time on where it lies within 1e-12 of a step's end, which lands
+    // on it to an ulp; here within 1e-9, the times being read to 10 digits.
+    double next = 0;
     return forEachHistoryRow(csv, columns, [&](double time, const std::vector<double>& v) {
         if (every > 0) {
             if (time < next * (1 - 1e-9)) return true;

@@ -14,10 +14,10 @@
 // ends the same way once its size has settled: the caller says whether it is dry.
 //
 // A granule still struck by the flow fluctuates about its size: the dry 10σ0, ω_wet/ω_dry = 0.1
-// study run's radius of gyration moved by 1.5·10⁻⁴ of itself (standard deviation) from history
-// row to row for 0.4 s, where the limit is 10⁻⁴: whether its two window ends lay within the limit
-// was a coin toss. So the size's change over a window is that of a straight line fitted by
-// least squares through the sizes on all the window's history rows (`sample`), and it settles
+// study run's radius of gyration scattered by 1.4·10⁻⁴ of itself (standard deviation) about its
+// mean for 0.5 s, with no trend, where the limit is 10⁻⁴: whether its two window ends lay within
+// the limit was a coin toss. So the size's change over a window is that of a straight line fitted
+// by least squares through the sizes on all the window's history rows (`sample`), and it settles
 // where that change plus twice its standard error is below the limit: the change is below the
 // limit with about 98 % confidence. The fits of that run's windows moved by 3–8·10⁻⁶, with
 // standard errors of 3–6·10⁻⁵ (about σ √(12/n) over n rows), where its window ends differed by
@@ -83,7 +83,9 @@ class DryingStall {
                               : line                            ? std::abs(line->change)
                                      : std::abs(granuleSize - refSize_) / refSize_;
         const double error = line ? line->standardError : 0.0;
-        const bool settled = hasReference_ && change + 2.0 * error < limits_.shrinkage;
+        // A size of nothing (a "cluster" of one particle) or not a number settles nothing.
+        const bool settled = hasReference_ && refSize_ > 0 && std::isfinite(granuleSize) &&
+                             change + 2.0 * error < limits_.shrinkage;
         const bool slow =
             hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
         stalled_ = settled && (slow || granuleDry);
