@@ -14,6 +14,13 @@ r = read_csv(csv)
 # A stalled drying run is a granule too (its drying stopped with liquid left): drawn open.
 done = [i for i, s in enumerate(r["status"]) if s in ("done", "stalled") and r.get(y, [""] * 999)[i] != ""]
 stalled = {i for i in done if r["status"][i] == "stalled"}
+# A drop torn apart: its largest cluster, under half of the particles, is no granule of it.
+def share(i):
+    try:
+        return float(r["granule_particles"][i]) / float(r["particles"][i])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return 1.0
+broken = {i for i in done if share(i) < 0.5}
 xs = sorted({float(r[x][i]) for i in range(len(r["run"]))})
 ls = sorted({float(r[lines][i]) for i in range(len(r["run"]))}) if lines else [None]
 
@@ -27,8 +34,13 @@ for lv in ls:
         if open_pts:
             ax.plot([p[0] for p in open_pts], [p[1] for p in open_pts], "o", color=line.get_color(),
                     markerfacecolor="white", zorder=3)
+        crossed = [(float(r[x][i]) / xref, float(r[y][i])) for i in broken if lv is None or float(r[lines][i]) == lv]
+        if crossed:
+            ax.plot([p[0] for p in crossed], [p[1] for p in crossed], "x", color="black", markersize=8, zorder=4)
 if stalled:
     ax.plot([], [], "o", color="0.3", markerfacecolor="white", label="stalled, liquid left")
+if broken:
+    ax.plot([], [], "x", color="black", label="granule under half the particles")
 ax.set_xscale("log")
 # Ticks at the study's own values (1/10, 1/3, 1, ... of the reference), not at powers of ten.
 from fractions import Fraction  # noqa: E402
@@ -47,7 +59,7 @@ ax.minorticks_off()
 ax.set_xlim(min(xs) / xref / 1.4, max(xs) / xref * 1.4)
 ax.set_xlabel(xlabel)
 ax.set_ylabel(y.replace("_", " "))
-if lines or stalled:
+if lines or stalled or broken:
     ax.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(os.path.join(study, "packing_density.png"))

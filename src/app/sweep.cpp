@@ -196,6 +196,18 @@ bool flag(const std::map<std::string, std::string>& r, const char* key, const ch
 bool stalled(const std::map<std::string, std::string>& r) {
     return flag(r, "stalled", "1");
 }
+// The granule's share of the particles (granule_particles over particles); none where either is
+// absent or not a number.
+std::optional<double> granuleShare(const std::map<std::string, std::string>& r) {
+    const auto g = r.find("granule_particles"), n = r.find("particles");
+    if (g == r.end() || n == r.end()) return std::nullopt;
+    try {
+        const double all = std::stod(n->second);
+        return all > 0 ? std::optional<double>(std::stod(g->second) / all) : std::nullopt;
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
 bool notDryYet(const std::map<std::string, std::string>& r) {
     return flag(r, "dry", "0") && !stalled(r);
 }
@@ -276,6 +288,10 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
                 }
         }
         if (touch != r.end() && touch->second == "1") s += ", touches the box";
+        // A drop torn apart leaves clusters and strays, and the largest is no granule of it
+        // (the 10 sigma0, omega_wet/omega_dry = 0.5 study run: 164 of 4687 particles).
+        if (const auto share = granuleShare(r); share && *share < 0.5)
+            s += fmt::format(", its granule only {:.2g} % of the particles", 100 * *share);
         return s;
     };
     std::size_t stalledRuns = 0;

@@ -31,6 +31,22 @@ rm "$out/s/central_acceleration-2400.0__cohesion_dry-75000.0/granule.json"
 "$granula" sweep "$out/study.toml" -o "$out/s" > "$out/log3.txt"
 grep -q "3 finished already, 1 to run" "$out/log3.txt"
 test -f "$out/s/central_acceleration-2400.0__cohesion_dry-75000.0/granule.json"
+# A run whose largest cluster holds under half of the particles (a drop torn apart) is flagged
+# in the report, and crossed in the figure. (This short base case's clusters are small: the
+# other runs' are set whole here, and one to 10.)
+for g in "$out"/s/*/granule.json; do
+  cp "$g" "$g.bak"
+  n=$(sed -n 's/^  "particles": \(.*\),$/\1/p' "$g")
+  sed -i "s/^  \"granule_particles\": .*,$/  \"granule_particles\": $n,/" "$g"
+done
+g="$out/s/central_acceleration-600.0__cohesion_dry-75000.0/granule.json"
+sed -i 's/^  "granule_particles": .*,$/  "granule_particles": 10,/' "$g"
+"$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
+grep -q "| \[central_acceleration-600.0__cohesion_dry-75000.0\](.*) | 600.0 | 75000.0 | done, its granule only .* % of the particles |" "$out/s/REPORT.md" ||
+  { grep central_acceleration-600.0__cohesion_dry-75000.0 "$out/s/REPORT.md"; exit 1; }
+test "$(grep -c "its granule only" "$out/s/REPORT.md")" -eq 1
+test -s "$out/s/packing_density.png"
+for g in "$out"/s/*/granule.json; do mv "$g.bak" "$g"; done
 # SLURM: one array task per run, each calling granula run with its --set values.
 "$granula" sweep "$out/study.toml" -o "$out/slurm" --emit slurm > /dev/null
 script="$out/slurm/sweep.slurm"
@@ -58,7 +74,7 @@ grep -q -- "--set 'insertion.region=centres'" "$out/rows/sweep.slurm"
 SLURM_ARRAY_TASK_ID=1 SLURM_CPUS_PER_TASK=1 GRANULA="$granula" bash "$out/rows/sweep.slurm" > /dev/null
 test -f "$out/rows/region-centres/granule.json"
 "$granula" sweep "$out/rows.toml" -o "$out/rows" --collect > /dev/null || true
-grep -q "| \[region-centres\](region-centres/) | (base case) | centres | done |" "$out/rows/REPORT.md"
+grep -q "| \[region-centres\](region-centres/) | (base case) | centres | done[^|]* |" "$out/rows/REPORT.md"
 grep -q "| \[cohesion_dry-75000.0\](cohesion_dry-75000.0/) | 75000.0 | (base case) | not started |" "$out/rows/REPORT.md"
 # Bad studies are refused before any run, naming the key.
 bad() { # pattern, then the [axes] body
