@@ -26,7 +26,9 @@ ls = sorted({float(r[lines][i]) for i in range(len(r["run"]))}) if lines else [N
 
 fig, ax = plt.subplots(figsize=(4.5, 3.4))
 for lv in ls:
-    pts = sorted((float(r[x][i]) / xref, float(r[y][i])) for i in done if lv is None or float(r[lines][i]) == lv)
+    # A torn-apart drop's point is drawn crossed, off its line: its figure is no granule's.
+    pts = sorted((float(r[x][i]) / xref, float(r[y][i])) for i in done
+                 if (lv is None or float(r[lines][i]) == lv) and i not in broken)
     if pts:
         label = None if lv is None else f"{llabel} = {lv / lref:.3g}"
         line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
@@ -34,13 +36,16 @@ for lv in ls:
         if open_pts:
             ax.plot([p[0] for p in open_pts], [p[1] for p in open_pts], "o", color=line.get_color(),
                     markerfacecolor="white", zorder=3)
-        crossed = [(float(r[x][i]) / xref, float(r[y][i])) for i in broken if lv is None or float(r[lines][i]) == lv]
-        if crossed:
-            ax.plot([p[0] for p in crossed], [p[1] for p in crossed], "x", color="black", markersize=8, zorder=4)
+    else:
+        line = None
+    crossed = [(float(r[x][i]) / xref, float(r[y][i])) for i in broken if lv is None or float(r[lines][i]) == lv]
+    if crossed:
+        ax.plot([p[0] for p in crossed], [p[1] for p in crossed], "x",
+                color=line.get_color() if line else "black", markersize=8, zorder=4)
 if stalled:
     ax.plot([], [], "o", color="0.3", markerfacecolor="white", label="stalled, liquid left")
 if broken:
-    ax.plot([], [], "x", color="black", label="granule under half the particles")
+    ax.plot([], [], "x", color="0.3", label="granule under half the particles (off the line)")
 ax.set_xscale("log")
 # Ticks at the study's own values (1/10, 1/3, 1, ... of the reference), not at powers of ten.
 from fractions import Fraction  # noqa: E402
@@ -60,7 +65,9 @@ ax.set_xlim(min(xs) / xref / 1.4, max(xs) / xref * 1.4)
 ax.set_xlabel(xlabel)
 ax.set_ylabel(y.replace("_", " "))
 if lines or stalled or broken:
-    ax.legend(fontsize=7)
+    # Beside the axes, where it hides no point.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
+    fig.set_size_inches(7.0, 3.4)
 fig.tight_layout()
 fig.savefig(os.path.join(study, "packing_density.png"))
 
