@@ -100,8 +100,9 @@ for i in range(len(r["run"])):
                                           zip(c.get("x", []), c.get("y", []), c.get("radius", []))],
                                          facecolor="0.35", edgecolor="k", linewidth=0.1))
         if i in done:
-            a.text(0.03, 0.03, f"{float(r[y][i]):.3f}" + (" stalled" if i in stalled else ""), fontsize=6,
-                   transform=a.transAxes)
+            note = (" stalled" if i in stalled else "") + \
+                (f", {100 * share(i):.2g} % of the particles" if i in broken else "")
+            a.text(0.03, 0.03, f"{float(r[y][i]):.3f}" + note, fontsize=6, transform=a.transAxes)
     else:
         a.text(0.5, 0.5, "missing", ha="center", va="center", fontsize=7, transform=a.transAxes)
     if row == 0:
