@@ -394,9 +394,9 @@ TEST(DryingStall, AWindowOfAFewRowsComparesItsEnds) {
 }
 
 // A restart within a window goes on with the fit of its rows so far: from the state, or, from
-// a state without it (an earlier version's 13 numbers, or the 18 of a layout without the fit),
-// from the window's rows given again. Either way it stalls where the run in one piece does,
-// with the same numbers.
+// a state without it (an earlier version's 13 numbers), from the window's rows given again; a
+// state of another length is not restored (the caller goes by the history). Either way it stalls
+// where the run in one piece does, with the same numbers.
 TEST(DryingStall, ARestartKeepsTheWindowsFit) {
     auto size = [](long k) { return fluctuating(k, 1e-4); };
     DryingStall straight(kDefault);
@@ -420,15 +420,16 @@ TEST(DryingStall, ARestartKeepsTheWindowsFit) {
     ASSERT_EQ(fromState.restore(mid), DryingStall::Restored::Exactly);
     EXPECT_TRUE(fromState.hasFit());
     EXPECT_EQ(finish(fromState), expected);
-    for (std::size_t layout : {13u, 18u}) {
-        auto earlier = mid;
-        earlier.resize(layout);
-        DryingStall fromRows(kDefault);
-        ASSERT_EQ(fromRows.restore(earlier), DryingStall::Restored::Exactly);
-        EXPECT_FALSE(fromRows.hasFit());
-        fromRows.restartFit(times, sizes);
-        EXPECT_EQ(finish(fromRows), expected) << layout;
-    }
+    auto earlier = mid;
+    earlier.resize(13);
+    DryingStall fromRows(kDefault);
+    ASSERT_EQ(fromRows.restore(earlier), DryingStall::Restored::Exactly);
+    EXPECT_FALSE(fromRows.hasFit());
+    fromRows.restartFit(times, sizes);
+    EXPECT_EQ(finish(fromRows), expected);
+    auto other = mid;
+    other.resize(18);
+    EXPECT_EQ(DryingStall(kDefault).restore(other), DryingStall::Restored::No);
     // From the history (no state): the reference row's time, then the rows after it.
     DryingStall fromHistory(kDefault);
     fromHistory.restoreFromHistory(kDefault.window, 0.0, slowTail(0.0), size(0));

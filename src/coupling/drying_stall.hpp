@@ -78,14 +78,14 @@ class DryingStall {
     bool check(double t, double liquidLeft, double granuleSize, bool granuleDry = false) {
         if (!enabled()) return false;
         sample(t, granuleSize);
-        const auto line = trend(t);
-        const double change = !hasReference_ || !(refSize_ > 0) ? 0.0
-                              : line                            ? std::abs(line->change)
-                                     : std::abs(granuleSize - refSize_) / refSize_;
-        const double error = line ? line->standardError : 0.0;
         // A size of nothing (a "cluster" of one particle) or not a number settles nothing.
-        const bool settled = hasReference_ && refSize_ > 0 && std::isfinite(granuleSize) &&
-                             change + 2.0 * error < limits_.shrinkage;
+        const bool judged = hasReference_ && refSize_ > 0 && std::isfinite(granuleSize);
+        const auto line = judged ? trend(t) : std::nullopt;
+        const double change = !judged ? 0.0
+                              : line  ? std::abs(line->change)
+                                      : std::abs(granuleSize - refSize_) / refSize_;
+        const double error = line ? line->standardError : 0.0;
+        const bool settled = judged && change + 2.0 * error < limits_.shrinkage;
         const bool slow =
             hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
         stalled_ = settled && (slow || granuleDry);
@@ -124,8 +124,8 @@ class DryingStall {
     // numbers, without it, was of the particles' mean distance to their centre: a restart from
     // it takes its reference again.) Whether it stalled is 1, or 2 where it ended on a dry
     // granule. After those 13, the window's fit so far (rows, means, co-moments) and, of a
-    // stall, its standard error and fitted rows; a state of 13 numbers (or of 18, a layout that had
-    // no fit) has none: the caller gives the window's rows again (restartFit).
+    // stall, its standard error and fitted rows; a state of 13 numbers has none: the caller
+    // gives the window's rows again (restartFit).
     static constexpr double kSizeMeasure = 1;
     // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
     // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
@@ -159,8 +159,8 @@ class DryingStall {
     // measure of the size (or no state): the caller restores from the run's history
     // (restoreFromHistory). `hasFit()` says whether the state carried the window's fit.
     Restored restore(const std::vector<double>& s) {
-        if (!enabled() || (s.size() != 13 && s.size() != 18 && s.size() != 21) ||
-            s[12] != kSizeMeasure || s[0] != limits_.window || !(s[3] > 0))
+        if (!enabled() || (s.size() != 13 && s.size() != 21) || s[12] != kSizeMeasure ||
+            s[0] != limits_.window || !(s[3] > 0))
             return Restored::No;
         nextCheck_ = s[3], refTime_ = s[4], refLiquid_ = s[5], refSize_ = s[6];
         hasReference_ = s[7] != 0;
