@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 using namespace granula;
 
@@ -137,42 +138,88 @@ TEST(Drying, DemBesideThePressureSolveGivesTheSequentialHistory) {
 // last step's impulse alone (not yet handed over), to round-off, however much Δt varied; and
 // the budget's terms add up to the fluid's momentum change.
 TEST(Drying, ReactionHandsOverTheParticlesImpulseWhenTheStepChanges) {
-    std::string text = tinyDrop();
-    text.replace(text.find("[output]"), 8, "[output]\nmomentum_budget = true");
-    DryingSetup setup = buildFromText(text);
-    DryingRun& run = *setup.run;
-    const Vec3 start = run.fluid().momentum();
-    const double startEnergy = run.fluid().kineticEnergy();
-    double dtMin = 1e9, dtMax = 0, impulseScale = 0;
-    Vec3 lastImpulse;
-    for (int n = 0; n < 150; ++n) {
-        const DryingStepReport r = run.step(1e9);
-        dtMin = std::min(dtMin, r.dt), dtMax = std::max(dtMax, r.dt);
-        lastImpulse = run.lastCouplingForce() * r.dt;
-        double magnitude = 0;
-        for (const auto& f : run.dem().particles().external) magnitude += norm(f) * r.dt;
-        impulseScale = std::max(impulseScale, magnitude);
+    for (const double lead : {0.0, 0.5}) {
+        std::string text = tinyDrop();
+        text.replace(text.find("[output]"), 8, "[output]\nmomentum_budget = true");
+        DryingSetup setup = buildFromText(text);
+        DryingRun& run = *setup.run;
+        run.setReactionLead(lead);
+        const Vec3 start = run.fluid().momentum();
+        const double startEnergy = run.fluid().kineticEnergy();
+        double dtMin = 1e9, dtMax = 0, impulseScale = 0;
+        Vec3 held;
+        for (int n = 0; n < 150; ++n) {
+            // Every seventh step cut short, as at an output time.
+            const double cut = n % 7 == 3 ? 0.3 * run.fluid().stableTimeStep() : 1e9;
+            const DryingStepReport r = run.step(cut);
+            dtMin = std::min(dtMin, r.dt), dtMax = std::max(dtMax, r.dt);
+            held = run.lastReactionForce() * r.dt; // what the fluid's next step is handed
+            double magnitude = 0;
+            for (const auto& f : run.dem().particles().external) magnitude += norm(f) * r.dt;
+            impulseScale = std::max(impulseScale, magnitude);
+        }
+        ASSERT_GT(dtMax, 1.2 * dtMin) << "the step must vary for this test to mean anything";
+        const MomentumBudget& b = run.fluid().momentumBudget();
+        const auto& pm = run.particleMomentum();
+        // The fluid's total, with what it holds for its next step, is the particles' reaction
+        // total plus what was lent to it ahead (nothing without a lead).
+        if (lead == 0.0)
+            EXPECT_EQ(norm(run.lentImpulse()), 0.0);
+        else
+            EXPECT_GT(norm(run.lentImpulse()), 1e-3 * impulseScale);
+        EXPECT_LT(norm(b.force + held + pm.coupling - run.lentImpulse()),
+                  1e-12 * impulseScale * 150)
+            << "lead " << lead;
+        const Vec3 sum =
+            b.outside + b.interface + b.advection + b.force + b.viscous + b.surface + b.pressure;
+        const Vec3 change = run.fluid().momentum() - start;
+        EXPECT_LT(norm(sum - change), 1e-10 * (norm(change) + norm(b.force)));
+        // Surface tension with its net force removed adds nothing.
+        EXPECT_LT(norm(b.surface), 1e-12 * norm(b.force));
+        // The kinetic energy's ledger adds up too, and the projection (orthogonal in the
+        // ρ_f-weighted norm the ledger uses) only ever takes energy out.
+        const EnergyBudget& e = run.fluid().energyBudget();
+        const double parts[] = {e.outside, e.interface, e.advection,
+                                e.viscous, e.surface,   e.pressure};
+        double total = 0, scale = 0;
+        for (double p : parts) total += p, scale += std::abs(p);
+        ASSERT_GT(scale, 0.0);
+        EXPECT_NEAR(total, run.fluid().kineticEnergy() - startEnergy, 1e-10 * scale);
+        EXPECT_LT(e.pressure, 0.0);
+        EXPECT_LT(e.viscous, 0.0);
     }
-    ASSERT_GT(dtMax, 1.2 * dtMin) << "the step must vary for this test to mean anything";
-    const MomentumBudget& b = run.fluid().momentumBudget();
-    const auto& pm = run.particleMomentum();
-    EXPECT_LT(norm(b.force + pm.coupling - lastImpulse), 1e-12 * impulseScale * 150);
-    const Vec3 sum =
-        b.outside + b.interface + b.advection + b.force + b.viscous + b.surface + b.pressure;
-    const Vec3 change = run.fluid().momentum() - start;
-    EXPECT_LT(norm(sum - change), 1e-10 * (norm(change) + norm(b.force)));
-    // Surface tension with its net force removed adds nothing.
-    EXPECT_LT(norm(b.surface), 1e-12 * norm(b.force));
-    // The kinetic energy's ledger adds up too, and the projection (orthogonal in the ρ_f-weighted
-    // norm the ledger uses) only ever takes energy out.
-    const EnergyBudget& e = run.fluid().energyBudget();
-    const double parts[] = {e.outside, e.interface, e.advection, e.viscous, e.surface, e.pressure};
-    double total = 0, scale = 0;
-    for (double p : parts) total += p, scale += std::abs(p);
-    ASSERT_GT(scale, 0.0);
-    EXPECT_NEAR(total, run.fluid().kineticEnergy() - startEnergy, 1e-10 * scale);
-    EXPECT_LT(e.pressure, 0.0);
-    EXPECT_LT(e.viscous, 0.0);
+}
+
+// coupling.reaction_lead: the fluid is handed, besides the reaction f, θ times its change over
+// the stable step, (f s − f_prev s_prev)/Δt. On the first step there is no f_prev, and a step
+// that is not cut has s = Δt: the field handed on is (1 + θ) f, cell by cell, where the same run
+// without the lead hands on f. On a step cut short, s is the uncut step: θ f s/Δt, not θ f.
+TEST(Drying, ReactionLeadAddsItsShareOfTheChange) {
+    for (const double cut : {1e9, 0.25}) {
+        auto firstReaction = [&](double lead) {
+            DryingSetup setup = buildFromText(tinyDrop());
+            DryingRun& run = *setup.run;
+            run.setReactionLead(lead);
+            const double stable = run.fluid().stableTimeStep();
+            const DryingStepReport r = run.step(cut < 1 ? cut * stable : cut);
+            return std::make_tuple(run.fluid().volumeForce(), stable, r.dt);
+        };
+        const auto [plain, s0, dt0] = firstReaction(0.0);
+        const auto [led, s, dt] = firstReaction(0.5);
+        ASSERT_EQ(plain.size(), led.size());
+        ASSERT_EQ(dt, dt0);
+        ASSERT_EQ(s, s0);
+        double worst = 0, scale = 0;
+        std::size_t nonzero = 0;
+        for (std::size_t c = 0; c < plain.size(); ++c) {
+            const Vec3 expected = plain[c] + 0.5 * plain[c] * s / dt;
+            worst = std::max(worst, norm(led[c] - expected));
+            scale = std::max(scale, norm(plain[c]));
+            nonzero += norm(plain[c]) > 0;
+        }
+        ASSERT_GT(nonzero, 0u);
+        EXPECT_LT(worst, 1e-14 * scale) << "cut " << cut;
+    }
 }
 
 // With the drag on, its reaction is the fluid's implicit linear drag, which acts on the velocity

@@ -180,6 +180,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             r.has("fluid.force_duration") ? r.value<double>("fluid.force_duration") : 0.0);
         fluid.dragCoefficient() = r.read<double>("fluid.drag_coefficient");
         fluid.dragSource() = r.read<Vec3>("fluid.drag_source");
+        // A checkpoint written without a lead holds none: the lead starts afresh there.
+        if (r.has("coupling.lead_impulse"))
+            run.leadImpulse() = r.read<Vec3>("coupling.lead_impulse");
         fluid.restoreState(r.value<double>("fluid.time"), r.value<long>("fluid.steps"),
                            r.read<double>("fluid.pressure"));
         fluid.interfaceChanged();
@@ -292,6 +295,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.value("fluid.force_duration", fluid.volumeForceDuration());
         w.write("fluid.drag_coefficient", fluid.dragCoefficient());
         w.write("fluid.drag_source", fluid.dragSource());
+        if (!run.leadImpulse().empty()) w.write("coupling.lead_impulse", run.leadImpulse());
         w.write("fluid.pressure", fluid.pressure());
         w.value("fluid.time", fluid.time());
         w.value("fluid.steps", fluid.steps());

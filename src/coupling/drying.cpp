@@ -76,7 +76,8 @@ void DryingRun::couplingForces(Particles& p) {
 DryingStepReport DryingRun::step(double maxDt) {
     DryingStepReport r;
     // 1. time step
-    r.dt = std::min(fluid_->stableTimeStep(), maxDt);
+    const double stableDt = fluid_->stableTimeStep();
+    r.dt = std::min(stableDt, maxDt);
     r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
     auto t0 = std::chrono::steady_clock::now();
     const bool budget = fluid_->options().momentumBudget;
@@ -159,6 +160,7 @@ DryingStepReport DryingRun::step(double maxDt) {
     f.assign(fluid_->grid().cells(), Vec3{});
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
     spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
+    if (reactionLead_ > 0) leadReaction(f, r.dt, stableDt);
     fluid_->setVolumeForceDuration(r.dt);
     if (coupling_.params().drag) {
         // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls
@@ -224,6 +226,29 @@ void DryingRun::restorePendingDrag(double duration, std::vector<double> coeffici
     pendingDrag_.stencil.resize(x.size());
     for (std::size_t i = 0; i < x.size(); ++i)
         pendingDrag_.stencil[i] = transferStencil(fluid_->grid(), x[i], liquid);
+}
+
+// The reaction reaches the fluid a step after the particles felt it, and that lag pumps a
+// cohesive granule which the surface holds like a spring (docs/RESULTS.md). The fluid is
+// handed in addition θ times the change of the reaction's force since the step before, over a
+// time of the stable step: f dt + θ (f s − f_prev s_prev), with s the step's stable length.
+// The lent θ f s is paid back by the next step's − θ f_prev s_prev, so the fluid's running total
+// is the particles' plus θ f s of the last step: momentum is exchanged exactly. The stable
+// length, not the step itself, so that a step cut short (to an output time) lends no jump.
+void DryingRun::leadReaction(std::vector<Vec3>& f, double dt, double stableDt) {
+    if (leadImpulse_.size() != f.size()) leadImpulse_.assign(f.size(), Vec3{});
+    const double theta = reactionLead_, invDt = 1.0 / dt;
+    for (std::size_t c = 0; c < f.size(); ++c) {
+        const Vec3 lent = f[c] * stableDt;
+        f[c] += theta * (lent - leadImpulse_[c]) * invDt;
+        leadImpulse_[c] = lent;
+    }
+}
+
+Vec3 DryingRun::lentImpulse() const {
+    Vec3 sum;
+    for (const auto& l : leadImpulse_) sum += l;
+    return reactionLead_ * sum * fluid_->grid().cellVolume();
 }
 
 Vec3 DryingRun::particlesMomentum() const {

@@ -116,6 +116,16 @@ class DryingRun {
     // Without drag the DEM sub-steps run beside the fluid's pressure solve (step()); false
     // runs them after the fluid step, for comparison: the results are the same.
     void setDemBesidePressure(bool on) { demBesidePressure_ = on; }
+    // coupling.reaction_lead, θ in [0, 1]: how far ahead of the particles the reaction is
+    // handed to the fluid, in steps (leadReaction). 0 is the paper's explicit exchange.
+    void setReactionLead(double theta) { reactionLead_ = theta; }
+    double reactionLead() const { return reactionLead_; }
+    // The impulse lent to the fluid ahead of the particles, θ f s of the last step (zero
+    // without a lead): the fluid's force total, with the impulse it holds for its next step,
+    // less the particles' reaction total.
+    Vec3 lentImpulse() const;
+    // Per cell, f s of the last step (for the checkpoint; empty without a lead).
+    std::vector<Vec3>& leadImpulse() { return leadImpulse_; }
     bool demBesidePressure() const { return demBesidePressure_ && !coupling_.params().drag; }
 
   private:
@@ -132,6 +142,9 @@ class DryingRun {
     double demDt_;
     bool reactionToLiquid_;
     bool demBesidePressure_ = true;
+    double reactionLead_ = 0;
+    std::vector<Vec3> leadImpulse_;
+    void leadReaction(std::vector<Vec3>& f, double dt, double stableDt);
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;
     // Each particle's coupling force summed over the sub-steps (without the drag, where the

@@ -42,6 +42,12 @@ void declareDryingKeys(Schema& s) {
            "eq. 13 literally, half of it onto the gas; see docs/VALIDATION.md)")
         .oneOf({"liquid", "trilinear"})
         .defaultsTo(std::string("liquid"));
+    s.real("coupling.reaction_lead", "",
+           "how far ahead of the particles, in steps, the reaction is handed to the fluid: 0 is "
+           "the paper's explicit exchange, one step late; 0.5 damps the lag's oscillation of a "
+           "cohesive granule (docs/RESULTS.md); momentum is exchanged exactly either way")
+        .range(0.0, 1.0)
+        .defaultsTo(0.0);
     s.real("evaporation.speedup", "", "factor on the evaporation rate (saves time; see docs)")
         .range(1.0, 100.0)
         .defaultsTo(1.0);
@@ -74,6 +80,7 @@ DryingSetup buildDrying(const Case& c) {
     b.run = std::make_unique<DryingRun>(
         std::move(b.fluid.solver), std::move(b.dem.dem), ParticleSurfaceCoupling(params, surface),
         b.fluid.evaporation, evap, b.dem.dt, c.text("coupling.reaction_weights") == "liquid");
+    b.run->setReactionLead(c.real("coupling.reaction_lead"));
     return b;
 }
 

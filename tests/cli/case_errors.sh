@@ -14,6 +14,7 @@ sed 's/^radius = /raduis = /' "$c" > "$out/typo.toml"
 expect "did you mean 'particles.radius'" info "$out/typo.toml"
 expect "particles.poisson_ratio = 0.7 is out of range" run "$c" -o "$out/x" --set particles.poisson_ratio=0.7
 expect "dem.time_step" run "$c" -o "$out/x" --set dem.time_step=1e-5
+expect "coupling.reaction_lead = 1.5 is out of range: allowed \[0, 1\]" run "$src/tests/cases/tiny_drop.toml" -o "$out/x" --set coupling.reaction_lead=1.5
 expect "particles.density has the wrong type" info "$c" --set 'particles.density="x"'
 grep -v "^youngs_modulus" "$c" > "$out/missing.toml"
 expect "missing required key 'particles.youngs_modulus'" info "$out/missing.toml"

@@ -80,6 +80,16 @@ drag=(--set drag.enabled=true)
 "$granula" run "$c" -o "$out/db" --threads 2 "${drag[@]}" --set simulation.end_time=5e-4 > /dev/null
 "$granula" run "$out/db/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > /dev/null
 diff <(tail -1 "$out/da/history.csv") <(tail -1 "$out/db/history.csv")
+# The same with the reaction handed on ahead (coupling.reaction_lead): the lent impulse on the
+# grid is restored, and without it the restart would part from the straight run.
+lead=(--set coupling.reaction_lead=0.5)
+"$granula" run "$c" -o "$out/la" --threads 2 "${lead[@]}" --set simulation.end_time=1e-3 > /dev/null
+"$granula" run "$c" -o "$out/lb" --threads 2 "${lead[@]}" --set simulation.end_time=5e-4 > /dev/null
+"$granula" run "$out/lb/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > /dev/null
+diff <(tail -1 "$out/la/history.csv") <(tail -1 "$out/lb/history.csv")
+if diff -q <(tail -1 "$out/a/history.csv") <(tail -1 "$out/la/history.csv") > /dev/null; then
+  echo "the lead changed nothing"; exit 1
+fi
 # The momentum budget's sums go on across a restart: the same last row as a straight run
 # (split at 0.5 ms, a history time the straight run reaches exactly; at 0.3 ms its sum of
 # intervals is 0.30000000000000003 ms, and the step sequences part in the last digits).
