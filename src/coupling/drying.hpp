@@ -16,6 +16,8 @@
 //      step (eq. 13: it sums to minus the particles' coupling force). The drag goes as an
 //      implicit linear drag; after the next fluid step (at 4.) each particle is handed the
 //      difference between the velocity that drag acted on and the one the particle felt.
+//      With coupling.reaction_lead = θ > 0 the explicit part goes θ of a step ahead
+//      (leadReaction), lent and paid back so that it still sums to the particles' over the run.
 //
 // Steps 4 and 5 read the advected alpha (and its curvature), which the projection leaves
 // alone, and the new velocity only for the drag. Without drag they therefore run beside the
