@@ -190,10 +190,11 @@ TEST(Drying, ReactionHandsOverTheParticlesImpulseWhenTheStepChanges) {
     }
 }
 
-// coupling.reaction_lead: the fluid is handed, besides the reaction f, θ times its change over
-// the stable step, (f s − f_prev s_prev)/Δt. On the first step there is no f_prev, and a step
-// that is not cut has s = Δt: the field handed on is (1 + θ) f, cell by cell, where the same run
-// without the lead hands on f. On a step cut short, s is the uncut step: θ f s/Δt, not θ f.
+// coupling.reaction_lead: each particle's reaction F is handed on with θ times its change over
+// the stable step, (F s − F_prev s_prev)/Δt, and spread as F is. On the first step there is no
+// F_prev, and a step that is not cut has s = Δt: the field handed on is (1 + θ) f, cell by cell,
+// where the same run without the lead hands on f. On a step cut short, s is the uncut step:
+// θ f s/Δt, not θ f.
 TEST(Drying, ReactionLeadAddsItsShareOfTheChange) {
     for (const double cut : {1e9, 0.25}) {
         auto firstReaction = [&](double lead) {

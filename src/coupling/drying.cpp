@@ -159,8 +159,12 @@ DryingStepReport DryingRun::step(double maxDt) {
     auto& f = fluid_->volumeForce();
     f.assign(fluid_->grid().cells(), Vec3{});
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
-    spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
-    if (reactionLead_ > 0) leadReaction(f, r.dt, stableDt);
+    if (reactionLead_ > 0) {
+        leadReaction(r.dt, stableDt, liquid);
+        spreadReaction(fluid_->grid(), dem_->particles().position, ledForce_, f, liquid);
+    } else {
+        spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
+    }
     fluid_->setVolumeForceDuration(r.dt);
     if (coupling_.params().drag) {
         // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls
@@ -229,26 +233,48 @@ void DryingRun::restorePendingDrag(double duration, std::vector<double> coeffici
 }
 
 // The reaction reaches the fluid a step after the particles felt it, and that lag pumps a
-// cohesive granule which the surface holds like a spring (docs/RESULTS.md). The fluid is
-// handed in addition θ times the change of the reaction's force since the step before, over a
-// time of the stable step: f dt + θ (f s − f_prev s_prev), with s the step's stable length.
-// The lent θ f s is paid back by the next step's − θ f_prev s_prev, so the fluid's running total
-// is the particles' plus θ f s of the last step: momentum is exchanged exactly. The stable
-// length, not the step itself, so that a step cut short (to an output time) lends no jump.
-void DryingRun::leadReaction(std::vector<Vec3>& f, double dt, double stableDt) {
-    if (leadImpulse_.size() != f.size()) leadImpulse_.assign(f.size(), Vec3{});
+// cohesive granule which the surface holds like a spring (docs/RESULTS.md). Each particle's
+// reaction F is handed on with θ times its change since the step before, over a time of the
+// stable step: F + θ (F s − F_prev s_prev)/Δt, with s the step's stable length. What one step
+// lends, θ F s, the next pays back, so the fluid's running total is the particles' plus θ F s
+// of the last step: momentum is exchanged exactly. Per particle and spread from where the
+// particle is now, so that the payback goes onto the liquid the particle pulls on now, not
+// onto cells that have emptied since. A particle with no force and no liquid about it (it left
+// the drop) keeps what it was lent until it meets liquid again. The stable length, not the step
+// itself, so that a step cut short (to an output time) lends no jump.
+namespace {
+bool isZero(const Vec3& v) {
+    return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
+}
+} // namespace
+
+void DryingRun::leadReaction(double dt, double stableDt, const std::vector<double>* liquid) {
+    const std::size_t n = externalSum_.size();
+    if (leadImpulse_.size() != n) leadImpulse_.assign(n, Vec3{});
+    ledForce_.resize(n);
     const double theta = reactionLead_, invDt = 1.0 / dt;
-    for (std::size_t c = 0; c < f.size(); ++c) {
-        const Vec3 lent = f[c] * stableDt;
-        f[c] += theta * (lent - leadImpulse_[c]) * invDt;
-        leadImpulse_[c] = lent;
+    const auto& x = dem_->particles().position;
+    const Grid& g = fluid_->grid();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 F = externalSum_[i];
+        if (isZero(F) && isZero(leadImpulse_[i])) {
+            ledForce_[i] = Vec3{};
+            continue;
+        }
+        if (isZero(F) && liquid && !hasLiquidAbout(g, x[i], *liquid)) {
+            ledForce_[i] = Vec3{}; // nothing to pay back onto: it stays lent
+            continue;
+        }
+        const Vec3 lent = F * stableDt;
+        ledForce_[i] = F + theta * (lent - leadImpulse_[i]) * invDt;
+        leadImpulse_[i] = lent;
     }
 }
 
 Vec3 DryingRun::lentImpulse() const {
     Vec3 sum;
     for (const auto& l : leadImpulse_) sum += l;
-    return reactionLead_ * sum * fluid_->grid().cellVolume();
+    return -reactionLead_ * sum; // the fluid's share: minus the particles'
 }
 
 Vec3 DryingRun::particlesMomentum() const {

@@ -122,11 +122,11 @@ class DryingRun {
     // handed to the fluid, in steps (leadReaction). 0 is the paper's explicit exchange.
     void setReactionLead(double theta) { reactionLead_ = theta; }
     double reactionLead() const { return reactionLead_; }
-    // The impulse lent to the fluid ahead of the particles, θ f s of the last step (zero
-    // without a lead): the fluid's force total, with the impulse it holds for its next step,
-    // less the particles' reaction total.
+    // The impulse lent to the fluid ahead of the particles, θ times the reaction's F s still
+    // lent (zero without a lead): the fluid's force total, with the impulse it holds for its
+    // next step, less the particles' reaction total.
     Vec3 lentImpulse() const;
-    // Per cell, f s of the last step (for the checkpoint; empty without a lead).
+    // Per particle, its coupling force F s still lent (for the checkpoint; empty without a lead).
     std::vector<Vec3>& leadImpulse() { return leadImpulse_; }
     bool demBesidePressure() const { return demBesidePressure_ && !coupling_.params().drag; }
 
@@ -145,8 +145,8 @@ class DryingRun {
     bool reactionToLiquid_;
     bool demBesidePressure_ = true;
     double reactionLead_ = 0;
-    std::vector<Vec3> leadImpulse_;
-    void leadReaction(std::vector<Vec3>& f, double dt, double stableDt);
+    std::vector<Vec3> leadImpulse_, ledForce_;
+    void leadReaction(double dt, double stableDt, const std::vector<double>* liquid);
     double initialVolume_;
     std::vector<Vec3> cellVelocity_;
     // Each particle's coupling force summed over the sub-steps (without the drag, where the

@@ -9,12 +9,25 @@ bool isZero(const Vec3& f) {
 
 } // namespace
 
+namespace {
+// What the liquid weighting renormalises by: α interpolated at x.
+double liquidSum(const TrilinearStencil& s, const std::vector<double>& liquid) {
+    double sum = 0.0;
+    for (int m = 0; m < 8; ++m) sum += s.weight[m] * liquid[s.cell[m]];
+    return sum;
+}
+constexpr double kNoLiquid = 1e-12;
+} // namespace
+
+bool hasLiquidAbout(const Grid& g, const Vec3& x, const std::vector<double>& liquid) {
+    return liquidSum(trilinearStencil(g, x), liquid) > kNoLiquid;
+}
+
 TrilinearStencil transferStencil(const Grid& g, const Vec3& x, const std::vector<double>* liquid) {
     TrilinearStencil s = trilinearStencil(g, x);
     if (liquid) {
-        double sum = 0.0;
-        for (int m = 0; m < 8; ++m) sum += s.weight[m] * (*liquid)[s.cell[m]];
-        if (sum > 1e-12)
+        const double sum = liquidSum(s, *liquid);
+        if (sum > kNoLiquid)
             for (int m = 0; m < 8; ++m) s.weight[m] *= (*liquid)[s.cell[m]] / sum;
     }
     return s;

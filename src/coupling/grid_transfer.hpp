@@ -31,6 +31,9 @@ inline Vec3 interpolateVector(const Grid& g, const std::vector<Vec3>& field, con
 // velocity is interpolated with the same weights, so that the drag's reaction on the grid
 // sums to minus the particles' drag exactly (the interpolation is the spreading's adjoint).
 TrilinearStencil transferStencil(const Grid& g, const Vec3& x, const std::vector<double>* liquid);
+// Whether the eight cells about x hold any liquid by that weighting (else transferStencil
+// falls back to the plain trilinear weights, onto the gas).
+bool hasLiquidAbout(const Grid& g, const Vec3& x, const std::vector<double>& liquid);
 
 // A cell-centred vector field read with transferStencil's weights, for the many reads of one
 // sub-step (the drag's fluid velocity at every particle). The same operations in the same
