@@ -60,6 +60,10 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 constexpr double norm2(const Vec3& a) {
     return dot(a, a);
 }
+// Exactly zero in every component (a force that was never set, not a small one).
+inline bool isZero(const Vec3& a) {
+    return a.x == 0.0 && a.y == 0.0 && a.z == 0.0;
+}
 inline double norm(const Vec3& a) {
     return std::sqrt(dot(a, a));
 }

@@ -159,12 +159,9 @@ DryingStepReport DryingRun::step(double maxDt) {
     auto& f = fluid_->volumeForce();
     f.assign(fluid_->grid().cells(), Vec3{});
     const std::vector<double>* liquid = reactionToLiquid_ ? &fluid_->alpha() : nullptr;
-    if (reactionLead_ > 0) {
-        leadReaction(r.dt, stableDt, liquid);
-        spreadReaction(fluid_->grid(), dem_->particles().position, ledForce_, f, liquid);
-    } else {
-        spreadReaction(fluid_->grid(), dem_->particles().position, externalSum_, f, liquid);
-    }
+    if (reactionLead_ > 0) leadReaction(r.dt, stableDt, liquid);
+    spreadReaction(fluid_->grid(), dem_->particles().position,
+                   reactionLead_ > 0 ? ledForce_ : externalSum_, f, liquid);
     fluid_->setVolumeForceDuration(r.dt);
     if (coupling_.params().drag) {
         // Each particle's mean coefficient γ̄ over the sub-steps and the velocity it pulls
@@ -242,12 +239,6 @@ void DryingRun::restorePendingDrag(double duration, std::vector<double> coeffici
 // onto cells that have emptied since. A particle with no force and no liquid about it (it left
 // the drop) keeps what it was lent until it meets liquid again. The stable length, not the step
 // itself, so that a step cut short (to an output time) lends no jump.
-namespace {
-bool isZero(const Vec3& v) {
-    return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
-}
-} // namespace
-
 void DryingRun::leadReaction(double dt, double stableDt, const std::vector<double>* liquid) {
     const std::size_t n = externalSum_.size();
     if (leadImpulse_.size() != n) leadImpulse_.assign(n, Vec3{});

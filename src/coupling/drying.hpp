@@ -121,7 +121,6 @@ class DryingRun {
     // coupling.reaction_lead, θ in [0, 1]: how far ahead of the particles the reaction is
     // handed to the fluid, in steps (leadReaction). 0 is the paper's explicit exchange.
     void setReactionLead(double theta) { reactionLead_ = theta; }
-    double reactionLead() const { return reactionLead_; }
     // The impulse lent to the fluid ahead of the particles, θ times the reaction's F s still
     // lent (zero without a lead): the fluid's force total, with the impulse it holds for its
     // next step, less the particles' reaction total.

@@ -2,12 +2,7 @@
 
 namespace granula {
 
-namespace {
-bool isZero(const Vec3& f) {
-    return f.x == 0.0 && f.y == 0.0 && f.z == 0.0;
-}
-
-} // namespace
+namespace {} // namespace
 
 namespace {
 // What the liquid weighting renormalises by: α interpolated at x.
