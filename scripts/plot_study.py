@@ -14,13 +14,11 @@ r = read_csv(csv)
 # A stalled drying run is a granule too (its drying stopped with liquid left): drawn open.
 done = [i for i, s in enumerate(r["status"]) if s in ("done", "stalled") and r.get(y, [""] * 999)[i] != ""]
 stalled = {i for i in done if r["status"][i] == "stalled"}
-# A drop torn apart: its largest cluster, under half of the particles, is no granule of it.
+# A drop torn apart (the sweep's torn_apart: its largest cluster holds under half of the
+# particles) is no granule of it.
+broken = {i for i in done if r.get("torn_apart", [0] * len(r["run"]))[i] == 1}
 def share(i):
-    try:
-        return float(r["granule_particles"][i]) / float(r["particles"][i])
-    except (KeyError, TypeError, ValueError, ZeroDivisionError):
-        return 1.0
-broken = {i for i in done if share(i) < 0.5}
+    return float(r["granule_share"][i])
 xs = sorted({float(r[x][i]) for i in range(len(r["run"]))})
 ls = sorted({float(r[lines][i]) for i in range(len(r["run"]))}) if lines else [None]
 

@@ -208,6 +208,13 @@ std::optional<double> granuleShare(const std::map<std::string, std::string>& r) 
         return std::nullopt;
     }
 }
+// A drop torn apart leaves clusters and strays over the box, and the largest is no granule of
+// it (the 10 sigma0, omega_wet/omega_dry = 0.5 study run: 164 of 4687 particles). The one
+// place this threshold lives: results.csv carries the verdict to the figures.
+bool tornApart(const std::map<std::string, std::string>& r) {
+    const auto share = granuleShare(r);
+    return share && *share < 0.5;
+}
 bool notDryYet(const std::map<std::string, std::string>& r) {
     return flag(r, "dry", "0") && !stalled(r);
 }
@@ -229,7 +236,7 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         csv << "run,status";
         for (const auto& k : st.keys) csv << "," << k;
         for (const auto& f : figures) csv << "," << f;
-        csv << "\n";
+        csv << ",granule_share,torn_apart\n";
         for (std::size_t i = 0; i < st.runs.size(); ++i) {
             // A drying run that reached its end time before it was dry is not a granule yet;
             // one that stalled is, with the liquid it could not dry (coupling/drying_stall.hpp).
@@ -248,7 +255,9 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
                 auto it = results[i].find(f);
                 csv << "," << (it == results[i].end() ? "" : it->second);
             }
-            csv << "\n";
+            const auto share = granuleShare(results[i]);
+            csv << "," << (share ? fmt::format("{:.6g}", *share) : "") << ","
+                << (results[i].empty() ? "" : tornApart(results[i]) ? "1" : "0") << "\n";
         }
     }
     bool figs = false;
@@ -288,10 +297,8 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
                 }
         }
         if (touch != r.end() && touch->second == "1") s += ", touches the box";
-        // A drop torn apart leaves clusters and strays, and the largest is no granule of it
-        // (the 10 sigma0, omega_wet/omega_dry = 0.5 study run: 164 of 4687 particles).
-        if (const auto share = granuleShare(r); share && *share < 0.5)
-            s += fmt::format(", its granule only {:.2g} % of the particles", 100 * *share);
+        if (tornApart(r))
+            s += fmt::format(", its granule only {:.2g} % of the particles", 100 * *granuleShare(r));
         return s;
     };
     std::size_t stalledRuns = 0;

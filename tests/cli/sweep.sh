@@ -45,6 +45,11 @@ sed -i 's/^  "granule_particles": .*,$/  "granule_particles": 10,/' "$g"
 grep -q "| \[central_acceleration-600.0__cohesion_dry-75000.0\](.*) | 600.0 | 75000.0 | done, its granule only .* % of the particles |" "$out/s/REPORT.md" ||
   { grep central_acceleration-600.0__cohesion_dry-75000.0 "$out/s/REPORT.md"; exit 1; }
 test "$(grep -c "its granule only" "$out/s/REPORT.md")" -eq 1
+# results.csv carries the verdict to the figures: the share, and torn_apart 1 for that run alone.
+head -1 "$out/s/results.csv" | grep -q ",granule_share,torn_apart$"
+grep -q "^central_acceleration-600.0__cohesion_dry-75000.0,done,.*,0\.[0-9]*,1$" "$out/s/results.csv" ||
+  { cat "$out/s/results.csv"; exit 1; }
+test "$(grep -c ",1,0$" "$out/s/results.csv")" -eq 3
 test -s "$out/s/packing_density.png"
 for g in "$out"/s/*/granule.json; do mv "$g.bak" "$g"; done
 # SLURM: one array task per run, each calling granula run with its --set values.
