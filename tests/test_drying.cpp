@@ -4,6 +4,7 @@
 #include "app/case_types.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/drying_case.hpp"
+#include "coupling/reaction_lead.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -221,6 +222,44 @@ TEST(Drying, ReactionLeadAddsItsShareOfTheChange) {
         ASSERT_GT(nonzero, 0u);
         EXPECT_LT(worst, 1e-14 * scale) << "cut " << cut;
     }
+}
+
+// One particle's lead over the steps of its leaving the drop and meeting liquid again: it lends
+// θ F s, keeps the loan while it has no force and no liquid about it, pays it back onto the
+// liquid it meets, and the fluid's running total is the particle's plus θ times the loan at
+// every step (to round-off).
+TEST(Drying, ReactionLeadKeepsTheLoanOfAParticleThatLeftTheDropUntilItMeetsLiquid) {
+    const double theta = 0.5;
+    struct Step {
+        Vec3 F;
+        double stable, dt;
+        bool liquidAbout;
+    };
+    const Vec3 F(2e-7, -1e-7, 5e-8);
+    const std::vector<Step> steps = {
+        {F, 3e-6, 3e-6, true},       // in the drop: lends θ F s
+        {2 * F, 3e-6, 1e-6, false},  // a force with no liquid about still lends (cut step)
+        {Vec3{}, 4e-6, 4e-6, false}, // left the drop: keeps its loan
+        {Vec3{}, 4e-6, 2e-6, false}, //   and again
+        {Vec3{}, 5e-6, 5e-6, true},  // meets liquid: pays it back
+        {Vec3{}, 5e-6, 5e-6, true},  // nothing lent, nothing handed over
+    };
+    Vec3 lent, fluidTotal, particleTotal;
+    std::vector<Vec3> led;
+    for (const Step& st : steps) {
+        led.push_back(leadParticleReaction(st.F, lent, theta, st.stable, st.dt, st.liquidAbout));
+        fluidTotal += led.back() * st.dt;
+        particleTotal += st.F * st.dt;
+        EXPECT_LT(norm(fluidTotal - particleTotal - theta * lent), 1e-12 * norm(F) * 1e-6);
+    }
+    const double tol = 1e-12 * norm(F);
+    EXPECT_LT(norm(led[0] - (F + theta * F * 3e-6 / 3e-6)), tol);
+    EXPECT_LT(norm(led[1] - (2 * F + theta * (2 * F * 3e-6 - F * 3e-6) / 1e-6)), 10 * tol);
+    EXPECT_TRUE(isZero(led[2]) && isZero(led[3]))
+        << "a particle out of the drop hands nothing over";
+    EXPECT_LT(norm(led[4] + theta * 2 * F * 3e-6 / 5e-6), tol) << "the loan is paid back in full";
+    EXPECT_TRUE(isZero(led[5]) && isZero(lent));
+    EXPECT_LT(norm(fluidTotal - particleTotal), 1e-12 * norm(F) * 1e-6);
 }
 
 // With the drag on, its reaction is the fluid's implicit linear drag, which acts on the velocity

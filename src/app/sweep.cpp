@@ -257,7 +257,10 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
             }
             const auto share = granuleShare(results[i]);
             csv << "," << (share ? fmt::format("{:.6g}", *share) : "") << ","
-                << (results[i].empty() ? "" : tornApart(results[i]) ? "1" : "0") << "\n";
+                << (results[i].empty()      ? ""
+                    : tornApart(results[i]) ? "1"
+                                            : "0")
+                << "\n";
         }
     }
     bool figs = false;
@@ -298,7 +301,8 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         }
         if (touch != r.end() && touch->second == "1") s += ", touches the box";
         if (tornApart(r))
-            s += fmt::format(", its granule only {:.2g} % of the particles", 100 * *granuleShare(r));
+            s +=
+                fmt::format(", its granule only {:.2g} % of the particles", 100 * *granuleShare(r));
         return s;
     };
     std::size_t stalledRuns = 0;

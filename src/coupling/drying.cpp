@@ -2,6 +2,7 @@
 
 #include "analysis/granule.hpp"
 #include "coupling/grid_transfer.hpp"
+#include "coupling/reaction_lead.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -243,22 +244,15 @@ void DryingRun::leadReaction(double dt, double stableDt, const std::vector<doubl
     const std::size_t n = externalSum_.size();
     if (leadImpulse_.size() != n) leadImpulse_.assign(n, Vec3{});
     ledForce_.resize(n);
-    const double theta = reactionLead_, invDt = 1.0 / dt;
+    const double theta = reactionLead_;
     const auto& x = dem_->particles().position;
     const Grid& g = fluid_->grid();
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 F = externalSum_[i];
-        if (isZero(F) && isZero(leadImpulse_[i])) {
-            ledForce_[i] = Vec3{};
-            continue;
-        }
-        if (isZero(F) && liquid && !hasLiquidAbout(g, x[i], *liquid)) {
-            ledForce_[i] = Vec3{}; // nothing to pay back onto: it stays lent
-            continue;
-        }
-        const Vec3 lent = F * stableDt;
-        ledForce_[i] = F + theta * (lent - leadImpulse_[i]) * invDt;
-        leadImpulse_[i] = lent;
+        // Asked only where it decides: no force, and a loan to pay back.
+        const bool liquidAbout =
+            !isZero(F) || isZero(leadImpulse_[i]) || !liquid || hasLiquidAbout(g, x[i], *liquid);
+        ledForce_[i] = leadParticleReaction(F, leadImpulse_[i], theta, stableDt, dt, liquidAbout);
     }
 }
 
