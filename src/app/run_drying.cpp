@@ -194,6 +194,16 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         run.setInitialLiquidVolume(r.value<double>("run.initial_volume"));
         nextOut = r.value<double>("run.next_output");
         nextHist = r.value<double>("run.next_history");
+        // A restart that changes an interval takes the new schedule from here on: the next
+        // multiple of the new interval, not the old schedule's next time. (Checkpoints that
+        // did not record the intervals keep the old schedule.)
+        const auto next = [&](double every) {
+            return every * (std::floor(fluid.time() / every * (1 + 1e-12)) + 1);
+        };
+        if (r.has("run.output_interval") && r.value<double>("run.output_interval") != outEvery)
+            nextOut = next(outEvery);
+        if (r.has("run.history_interval") && r.value<double>("run.history_interval") != histEvery)
+            nextHist = next(histEvery);
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
         if (stall.enabled()) {
             const double t = fluid.time();
@@ -305,6 +315,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.write("run.drag_felt", run.pendingDragFelt());
         w.value("run.next_output", nextOut);
         w.value("run.next_history", nextHist);
+        w.value("run.output_interval", outEvery);
+        w.value("run.history_interval", histEvery);
         w.value("run.wall_seconds", wallSoFar());
         if (stall.enabled()) w.write("run.stall", stall.state());
         if (budget) w.write("budget.momentum", budgetTerms());

@@ -101,4 +101,9 @@ diff <(tail -1 "$out/ma/momentum_budget.csv") <(tail -1 "$out/mb/momentum_budget
 # A budget switched on at a restart starts from there, and says so.
 "$granula" run "$out/b/case.toml" --restart --threads 1 "${mb[@]}" --set simulation.end_time=1.1e-3 > "$out/nb.txt"
 grep -q "momentum budget starts at the restart" "$out/nb.txt"
+# A restart that changes the history interval takes the new schedule at once: after 1.1 ms the
+# rows fall on multiples of 0.25 ms (the old schedule's next row was 1.2 ms).
+"$granula" run "$out/b/case.toml" --restart --threads 1 --set output.history_interval=2.5e-4 --set simulation.end_time=1.8e-3 > /dev/null
+test "$(awk -F, 'NR > 1 && $1 > 0.00111 { printf "%s ", $1 }' "$out/b/history.csv")" = "0.00125 0.0015 0.00175 0.0018 " ||
+  { awk -F, 'NR > 1 { print $1 }' "$out/b/history.csv" | tail -5; exit 1; }
 echo "drying ok"
