@@ -51,6 +51,17 @@ grep -q "^central_acceleration-600.0__cohesion_dry-75000.0,done,.*,0\.[0-9]*,1$"
   { cat "$out/s/results.csv"; exit 1; }
 test "$(grep -c ",1,0$" "$out/s/results.csv")" -eq 3
 test -s "$out/s/packing_density.png"
+# Two studies side by side (scripts/plot_study_compare.py, the figure of docs/RESULTS.md's
+# drag study), here the study and itself, its torn-apart run crossed. (Debian's interpreter,
+# which has matplotlib, as granula's own figures use.)
+py=python3; [ -x /usr/bin/python3 ] && py=/usr/bin/python3
+"$py" "$src/scripts/plot_study_compare.py" "$out/compare.png" body.central_acceleration 600 \
+  "a/a0" particles.cohesion_dry 75e3 "w/w0" "one=$out/s/results.csv" "two=$out/s/results.csv"
+test -s "$out/compare.png"
+if "$py" "$src/scripts/plot_study_compare.py" "$out/bad.png" body.central_acceleration 600 a \
+  particles.cohesion_dry 75e3 w "$out/s/results.csv" 2> /dev/null; then
+  echo "a study without its label was taken"; exit 1
+fi
 for g in "$out"/s/*/granule.json; do mv "$g.bak" "$g"; done
 # SLURM: one array task per run, each calling granula run with its --set values.
 "$granula" sweep "$out/study.toml" -o "$out/slurm" --emit slurm > /dev/null
