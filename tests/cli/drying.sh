@@ -102,8 +102,29 @@ diff <(tail -1 "$out/ma/momentum_budget.csv") <(tail -1 "$out/mb/momentum_budget
 "$granula" run "$out/b/case.toml" --restart --threads 1 "${mb[@]}" --set simulation.end_time=1.1e-3 > "$out/nb.txt"
 grep -q "momentum budget starts at the restart" "$out/nb.txt"
 # A restart that changes the history interval takes the new schedule at once: after 1.1 ms the
-# rows fall on multiples of 0.25 ms (the old schedule's next row was 1.2 ms).
+# rows fall on multiples of 0.25 ms (the old schedule's next row was 1.2 ms), each at its time or
+# within the tenth of a step that a step is never cut below, then the end row.
 "$granula" run "$out/b/case.toml" --restart --threads 1 --set output.history_interval=2.5e-4 --set simulation.end_time=1.8e-3 > /dev/null
-test "$(awk -F, 'NR > 1 && $1 > 0.00111 { printf "%s ", $1 }' "$out/b/history.csv")" = "0.00125 0.0015 0.00175 0.0018 " ||
+on_schedule() { # rows after $2 on multiples of $3 or $5 (within 1e-6 s past one), then the end $4
+  awk -F, -v after="$2" -v every="$3" -v end="$4" -v also="${5:-$3}" '
+    function on(t, e,  k, d) { k = int(t / e + 1e-6); d = t - k * e; return d >= 0 && d <= 1e-6 }
+    NR > 1 && $1 > after { n++; t = $1
+      if (t + 0 == end + 0) ends++; else if (on(t, every) || on(t, also)) good++; else bad++ }
+    END { exit !(bad == 0 && ends == 1 && good == n - 1) }' "$1"
+}
+on_schedule "$out/b/history.csv" 0.00111 2.5e-4 0.0018 ||
   { awk -F, 'NR > 1 { print $1 }' "$out/b/history.csv" | tail -5; exit 1; }
+test "$(awk -F, 'NR > 1 && $1 > 0.00111' "$out/b/history.csv" | wc -l)" -eq 4
+# Restarted exactly on a multiple of the new interval (1 ms): no second row there, the next at
+# 1.25 ms; and the snapshots (output.interval) likewise: at 1.2 and 1.5 ms, then the end's (the
+# old schedule's next was 2 ms, past the end).
+"$granula" run "$out/a/case.toml" --restart --threads 1 --set output.history_interval=2.5e-4 --set output.interval=3e-4 --set simulation.end_time=1.6e-3 > /dev/null
+test "$(awk -F, 'NR > 1 && $1 > 0.00099 && $1 < 0.00101' "$out/a/history.csv" | wc -l)" -eq 1
+# (a snapshot's time has its history row too: 1.2 ms)
+on_schedule "$out/a/history.csv" 0.00101 2.5e-4 0.0016 3e-4 ||
+  { awk -F, 'NR > 1 { print $1 }' "$out/a/history.csv" | tail -5; exit 1; }
+test "$(awk -F, 'NR > 1 && $1 > 0.00101' "$out/a/history.csv" | wc -l)" -eq 4
+{ echo time; sed -n 's/.*timestep="\([^"]*\)".*/\1/p' "$out/a/particles.pvd"; } > "$out/snaps.csv"
+on_schedule "$out/snaps.csv" 0.00101 3e-4 0.0016 || { cat "$out/snaps.csv"; exit 1; }
+test "$(awk 'NR > 1 && $1 > 0.00101' "$out/snaps.csv" | wc -l)" -eq 3
 echo "drying ok"

@@ -41,7 +41,10 @@ for g in "$out"/s/*/granule.json; do
 done
 g="$out/s/central_acceleration-600.0__cohesion_dry-75000.0/granule.json"
 sed -i 's/^  "granule_particles": .*,$/  "granule_particles": 10,/' "$g"
-"$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
+rm -f "$out/s/packing_density.png" "$out/s/cross_sections.png" # drawn again, with the cross
+"$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null 2> "$out/collect.err"
+if grep -q "failed" "$out/collect.err"; then cat "$out/collect.err"; exit 1; fi
+test -s "$out/s/cross_sections.png"
 grep -q "| \[central_acceleration-600.0__cohesion_dry-75000.0\](.*) | 600.0 | 75000.0 | done, its granule only .* % of the particles |" "$out/s/REPORT.md" ||
   { grep central_acceleration-600.0__cohesion_dry-75000.0 "$out/s/REPORT.md"; exit 1; }
 test "$(grep -c "its granule only" "$out/s/REPORT.md")" -eq 1
