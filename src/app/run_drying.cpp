@@ -202,8 +202,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         };
         if (r.has("run.output_interval") && r.value<double>("run.output_interval") != outEvery)
             nextOut = next(outEvery);
-        if (r.has("run.history_interval") && r.value<double>("run.history_interval") != histEvery)
-            nextHist = next(histEvery);
+        // The history so far was written on the checkpoint's schedule: its rows are read by it.
+        const double rowsEvery =
+            r.has("run.history_interval") ? r.value<double>("run.history_interval") : histEvery;
+        if (rowsEvery != histEvery) nextHist = next(histEvery);
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
         if (stall.enabled()) {
             const double t = fluid.time();
@@ -218,10 +220,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 const double w = stall.limits().window;
                 const auto file = o.outputDir / "history.csv";
                 const bool pending = ends.size() > 1 && !historyRowIn(file, {"liquid_left"},
-                                                                      ends.back(), t, histEvery);
+                                                                      ends.back(), t, rowsEvery);
                 const auto row =
                     historyRowIn(file, {"liquid_left", "granule_radius_of_gyration"},
-                                 pending ? ends[ends.size() - 2] : ends.back(), t, histEvery);
+                                 pending ? ends[ends.size() - 2] : ends.back(), t, rowsEvery);
                 // No history, or one of a version that did not record the granule's size (no
                 // such column, or nan up to where a later version continued it): nothing to
                 // go by. The first window end after the restart takes the reference.
@@ -239,7 +241,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             if (!stall.hasFit()) {
                 const auto rows =
                     historyColumnIn(o.outputDir / "history.csv", "granule_radius_of_gyration",
-                                    stall.referenceTime(), t, histEvery);
+                                    stall.referenceTime(), t, rowsEvery);
                 stall.restartFit(rows.time, rows.value);
             }
             if (!endWhenGranuleDry) stall.forgetDryGranule();

@@ -80,6 +80,15 @@ for r in fine fine_split fine_old; do
   grep -q "^stalled at t = 1.6000e-03 s" "$out/$r.txt" || { cat "$out/$r.txt"; exit 1; }
   diff <(message "$out/fine.txt") <(message "$out/$r.txt")
 done
+# The same rebuilt fit after a restart that also changes the history interval (1e-5 -> 2e-5,
+# mid-window at 1.5 ms): the rows before the restart are read on the schedule they were written
+# on, so the window's line goes through its first row, the 10 before the restart and the 5 after
+# (read on the new schedule, every other old row would be dropped: 11 rows).
+"$granula" run "$c" -o "$out/mixed" --threads 2 --set drying.stall_window=0 --set output.history_interval=1e-5 --set simulation.end_time=1.5e-3 > /dev/null 2>&1
+"$granula" run "$out/mixed/case.toml" --restart --threads 2 "${loose[@]}" --set output.history_interval=2e-5 --set simulation.end_time=0.02 > "$out/mixed.txt" 2> /dev/null
+grep -q "^drying stalled: .* fitted through its 16 history rows" "$out/mixed.txt" ||
+  { grep "^drying stalled" "$out/mixed.txt"; exit 1; }
+grep -q "^stalled at t = 1.6000e-03 s" "$out/mixed.txt"
 # A run of an earlier version, whose history has no granule size and whose checkpoint kept no
 # state, restarted off a window's end (the history's last row at 1.3e-3, the windows' ends at
 # multiples of 2e-4): the first window end after the restart takes the reference, and the run
