@@ -8,6 +8,9 @@
 # usage: bench/run_drying_window.sh CASE T0 T1 [THREADS=2] [REPS=2] [GRANULA_A] [GRANULA_B] [-- --set k=v ...]
 #   e.g. bench/run_drying_window.sh cases/spray_drying.toml 0.213 0.2145 2 2 old/granula build/granula
 # The state at T0 is made by GRANULA_A (default build/granula). VTK output is off throughout.
+# A_SET / B_SET (environment) add --set options to one build's continuation, e.g. to compare two
+# settings with one build: B_SET="--set solver.pressure_solver=aggregation" and GRANULA_B the same
+# binary as GRANULA_A.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 [ $# -ge 3 ] || { sed -n '2,10p' "$0"; exit 2; }
@@ -25,18 +28,22 @@ if [ ! -f "$cache/checkpoint.bin" ]; then
   "$a" run "$case_file" -o "$cache" --threads "$threads" "${extra[@]}" \
     --set simulation.end_time="$t0" > "$cache.log" 2>&1 || { tail -5 "$cache.log"; exit 1; }
 fi
+read -ra aset <<< "${A_SET:-}"; read -ra bset <<< "${B_SET:-}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "window t = $t0 -> $t1 s, $threads threads, $(date -u '+%F %H:%M') UTC, $(nproc) cores"
 for rep in $(seq "$reps"); do
+  first=1
   for g in "$a" ${b:+"$b"}; do
-    name=$([ "$g" = "$a" ] && echo A || echo B)
+    if [ "$g" = "$a" ] && [ "$first" = 1 ]; then name=A; sets=("${aset[@]}"); else name=B; sets=("${bset[@]}"); fi
     rm -rf "${work:?}/$name" && cp -r "$cache" "$work/$name"
     start=$(date +%s.%N)
     "$g" run "$work/$name/case.toml" --restart --threads "$threads" \
-      --set simulation.end_time="$t1" > "$work/$name.log" 2>&1 || { tail -5 "$work/$name.log"; exit 1; }
+      --set simulation.end_time="$t1" "${sets[@]}" > "$work/$name.log" 2>&1 ||
+      { tail -5 "$work/$name.log"; exit 1; }
     end=$(date +%s.%N)
-    awk -v n="$name" -v r="$rep" -v s="$start" -v e="$end" -v g="$g" \
+    first=0
+    awk -v n="$name" -v r="$rep" -v s="$start" -v e="$end" -v g="$g ${sets[*]}" \
       'BEGIN { printf "%s (%s) rep %d: wall %.1f s\n", n, g, r, e - s }'
     grep -E "^where the time went|^  in the fluid" "$work/$name.log" | sed 's/^/    /'
     tail -1 "$work/$name/history.csv" > "$work/$name.last"
