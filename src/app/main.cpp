@@ -1,5 +1,6 @@
 // granula: the command line. Each subcommand is a thin layer over the library.
 #include "app/analyze.hpp"
+#include "app/busy_machine.hpp"
 #include "app/case_types.hpp"
 #include "app/sweep.hpp"
 #include "core/error.hpp"
@@ -142,6 +143,8 @@ int main(int argc, char** argv) {
                 writeResolvedCase(o.outputDir, caseFile, c, schema, overrides);
                 fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                            o.outputDir.string(), omp_get_max_threads());
+                if (const auto w = busyMachineWarning(omp_get_max_threads()))
+                    fmt::print(stderr, "{}\n", *w);
                 return type->run(c, o);
             }
             if (!std::filesystem::exists(o.outputDir / "checkpoint.bin"))
@@ -194,6 +197,8 @@ int main(int argc, char** argv) {
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
+            if (const auto w = busyMachineWarning(omp_get_max_threads()))
+                fmt::print(stderr, "{}\n", *w);
             return type->run(resumed, o);
         }
         if (*analyze) {
