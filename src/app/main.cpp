@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -216,6 +217,11 @@ int main(int argc, char** argv) {
             so.emitSlurm = emitSlurm;
             so.collectOnly = collect;
             so.retryBlowUps = !noRetry;
+            // Runs of one thread each do not wait on one another's threads: only where a run
+            // has several can a busy machine slow it down many times.
+            const int total = threads > 0 ? threads : omp_get_num_procs();
+            if (!emitSlurm && !collect && total / std::max(1, jobs) > 1)
+                if (const auto w = busyMachineWarning(total)) fmt::print(stderr, "{}\n", *w);
             return runSweep(st, so);
         }
         if (*validate) {
