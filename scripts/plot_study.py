@@ -6,7 +6,7 @@ usage: plot_study.py RESULTS_CSV STUDY_DIR X X_REF X_LABEL LINES LINES_REF LINES
 import os
 import sys
 
-from plot_common import plt, read_csv
+from plot_common import plt, read_csv, tick_label
 
 csv, study, x, xref, xlabel, lines, lref, llabel, y = sys.argv[1:10]
 xref, lref = float(xref), float(lref)
@@ -46,16 +46,6 @@ if broken:
     ax.plot([], [], "x", color="0.3", label="granule under half the particles (off the line)")
 ax.set_xscale("log")
 # Ticks at the study's own values (1/10, 1/3, 1, ... of the reference), not at powers of ten.
-from fractions import Fraction  # noqa: E402
-
-
-def tick_label(v):
-    f = Fraction(v).limit_denominator(12)
-    if abs(float(f) - v) > 1e-3 * v:  # values given to a few digits (2.3567e-3 of 7.07e-3)
-        return f"{v:.3g}"
-    return str(f.numerator) if f.denominator == 1 else f"{f.numerator}/{f.denominator}"
-
-
 ax.set_xticks([v / xref for v in xs])
 ax.set_xticklabels([tick_label(v / xref) for v in xs])
 ax.minorticks_off()

@@ -9,32 +9,23 @@ e.g.   plot_study_compare.py docs/figures/results_drag_study.png fluid.surface_t
            "paper's settings=results/study_surface_tension/results.csv" \\
            "drag, water's viscosity=results/study_surface_tension_drag/results.csv" """
 import sys
-from fractions import Fraction
 
-from plot_common import plt, read_csv
-
-
-def tick_label(v):  # the study's own values, 1/10, 1/3, 1, ... (as plot_study.py)
-    f = Fraction(v).limit_denominator(12)
-    if abs(float(f) - v) > 1e-3 * v:
-        return f"{v:.3g}"
-    return str(f.numerator) if f.denominator == 1 else f"{f.numerator}/{f.denominator}"
-
+from plot_common import plt, read_csv, tick_label
 
 out, x, xref, xlabel, lines, lref, llabel = sys.argv[1:8]
 xref, lref = float(xref), float(lref)
 studies = [a.split("=", 1) for a in sys.argv[8:]]
 if len(studies) < 1 or any(len(s) != 2 for s in studies):
     sys.exit("give each study as LABEL=RESULTS_CSV")
+studies = [(label, read_csv(path)) for label, path in studies]
 styles = ["-", "--", ":", "-."]
 figures = [("packing_density_hull", "packing density (hull)"), ("simulated_time", "dry at (s)")]
 
 fig, axes = plt.subplots(1, 2, figsize=(8.2, 3.4))
-values = sorted({float(v) for _, path in studies for v in read_csv(path)[lines]})
+values = sorted({float(v) for _, r in studies for v in r[lines]})
 colours = {v: f"C{k}" for k, v in enumerate(values)}
 for ax, (y, ylabel) in zip(axes, figures):
-    for s, (label, path) in enumerate(studies):
-        r = read_csv(path)
+    for s, (label, r) in enumerate(studies):
         n = len(r["run"])
         torn = r.get("torn_apart", [0] * n)
         for lv in values:
@@ -51,7 +42,7 @@ for ax, (y, ylabel) in zip(axes, figures):
                 if torn[i] == 1:
                     ax.plot(float(r[x][i]) / xref, float(r[y][i]), "x", color=colours[lv], markersize=7, zorder=4)
     ax.set_xscale("log")
-    xs = sorted({float(v) / xref for _, path in studies for v in read_csv(path)[x]})
+    xs = sorted({float(v) / xref for _, r in studies for v in r[x]})
     ax.set_xticks(xs)
     ax.set_xticklabels([tick_label(v) for v in xs])
     ax.minorticks_off()

@@ -17,9 +17,15 @@ std::optional<int> threadsForIdleCores(double load, int cores, int threads) {
 }
 
 std::optional<std::string> busyMachineWarning(int threads) {
+    // The 1-minute load average lags (a build that just ended still counts), and the processes
+    // running now include short ones: the machine is busy where both say so. "running/total",
+    // the fourth field, counts this process too.
     std::ifstream in("/proc/loadavg");
-    double load = -1;
-    if (!(in >> load)) return std::nullopt;
+    double load1 = -1, load5 = 0, load15 = 0;
+    int running = 0;
+    char slash = 0;
+    if (!(in >> load1 >> load5 >> load15 >> running >> slash) || slash != '/') return std::nullopt;
+    const double load = std::min(load1, double(running - 1));
     const int cores = omp_get_num_procs();
     const auto fit = threadsForIdleCores(load, cores, threads);
     if (!fit) return std::nullopt;
@@ -28,6 +34,10 @@ std::optional<std::string> busyMachineWarning(int threads) {
                        "another, can then slow the run down many times; --threads {} fits the "
                        "idle cores",
                        load, cores, threads, *fit);
+}
+
+void warnIfBusy(int threads) {
+    if (const auto w = busyMachineWarning(threads)) fmt::print(stderr, "{}\n", *w);
 }
 
 } // namespace granula

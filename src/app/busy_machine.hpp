@@ -12,7 +12,10 @@ namespace granula {
 // a load of `load` runnable processes on `cores` (none where they fit, or where threads is 1).
 std::optional<int> threadsForIdleCores(double load, int cores, int threads);
 
-// The warning for this machine now (the 1-minute load average of /proc/loadavg), or none.
+// The warning for this machine now, or none: the load is the lesser of /proc/loadavg's
+// 1-minute average and the other processes running now.
 std::optional<std::string> busyMachineWarning(int threads);
+// That warning on stderr, where there is one.
+void warnIfBusy(int threads);
 
 } // namespace granula

@@ -144,8 +144,7 @@ int main(int argc, char** argv) {
                 writeResolvedCase(o.outputDir, caseFile, c, schema, overrides);
                 fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                            o.outputDir.string(), omp_get_max_threads());
-                if (const auto w = busyMachineWarning(omp_get_max_threads()))
-                    fmt::print(stderr, "{}\n", *w);
+                warnIfBusy(omp_get_max_threads());
                 return type->run(c, o);
             }
             if (!std::filesystem::exists(o.outputDir / "checkpoint.bin"))
@@ -198,8 +197,7 @@ int main(int argc, char** argv) {
             }
             fmt::print("granula {}: {} -> {} ({} threads)\n", GRANULA_VERSION, caseFile,
                        o.outputDir.string(), omp_get_max_threads());
-            if (const auto w = busyMachineWarning(omp_get_max_threads()))
-                fmt::print(stderr, "{}\n", *w);
+            warnIfBusy(omp_get_max_threads());
             return type->run(resumed, o);
         }
         if (*analyze) {
@@ -220,8 +218,7 @@ int main(int argc, char** argv) {
             // Runs of one thread each do not wait on one another's threads: only where a run
             // has several can a busy machine slow it down many times.
             const int total = threads > 0 ? threads : omp_get_num_procs();
-            if (!emitSlurm && !collect && total / std::max(1, jobs) > 1)
-                if (const auto w = busyMachineWarning(total)) fmt::print(stderr, "{}\n", *w);
+            if (!emitSlurm && !collect && total / std::max(1, jobs) > 1) warnIfBusy(total);
             return runSweep(st, so);
         }
         if (*validate) {
