@@ -116,9 +116,10 @@ TEST(MultigridCg, OneAndTwoCellAxesAndAGridThatIsItsOwnCoarsestLevel) {
         EXPECT_LT(s.stats.relativeResidual, 1e-12) << p.n[0] << p.n[1] << p.n[2];
         EXPECT_LT(s.error, 1e-7) << p.n[0] << p.n[1] << p.n[2];
     }
-    // 4 x 4 x 4 is solved by the dense factorisation alone: one iteration.
+    // 4 x 4 x 4 is solved by the dense factorisation alone, exact but for the single
+    // precision its source and solution pass through: two iterations to 10⁻¹².
     EXPECT_EQ(solveWithMultigrid(makeProblem(4, 4, 4, {false, false, false}, 7)).stats.iterations,
-              1);
+              2);
 }
 
 TEST(MultigridCg, HelmholtzSystemsToo) {
@@ -128,7 +129,8 @@ TEST(MultigridCg, HelmholtzSystemsToo) {
 }
 
 // CG needs M symmetric and positive: u·Mv = v·Mu and v·Mv > 0 for random u, v. A V-cycle whose
-// post-smoothing runs the colours in the pre-smoothing's order breaks the first (by 3 %).
+// post-smoothing runs the colours in the pre-smoothing's order breaks the first (by 3 %); the
+// V-cycle's single precision by ~4·10⁻⁸ of |u||v|-sized products, within the 10⁻⁶ allowed.
 TEST(MultigridCg, ThePreconditionerIsSymmetricAndPositive) {
     for (std::array<bool, 3> per :
          {std::array<bool, 3>{false, false, false}, std::array<bool, 3>{true, false, true}}) {
@@ -143,7 +145,7 @@ TEST(MultigridCg, ThePreconditionerIsSymmetricAndPositive) {
         double uMv = 0, vMu = 0, vMv = 0, uMu = 0;
         for (std::size_t c = 0; c < u.size(); ++c)
             uMv += u[c] * Mv[c], vMu += v[c] * Mu[c], vMv += v[c] * Mv[c], uMu += u[c] * Mu[c];
-        EXPECT_NEAR(uMv, vMu, 1e-10 * std::sqrt(uMu * vMv)) << per[0] << per[1] << per[2];
+        EXPECT_NEAR(uMv, vMu, 1e-6 * std::sqrt(uMu * vMv)) << per[0] << per[1] << per[2];
         EXPECT_GT(vMv, 0.0);
         EXPECT_GT(uMu, 0.0);
     }

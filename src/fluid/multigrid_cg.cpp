@@ -28,36 +28,41 @@ MultigridCg::MultigridCg(int n0, int n1, int n2, std::array<bool, 3> periodic) {
         coarse.periodic = f.periodic;
         levels_.push_back(coarse);
     }
-    zeroRow_.assign(std::size_t(n0), 0.0);
+    zeroRow_.assign(std::size_t(n0), 0.0f);
+    zeroRowD_.assign(std::size_t(n0), 0.0);
     for (std::size_t l = 0; l < levels_.size(); ++l) {
         Level& L = levels_[l];
         const std::size_t m = L.cells();
         for (int a = 0; a < 3; ++a)
             if (L.periodic[a] && L.n[a] > 1 && L.n[a] % 2 == 1) L.oddPeriodic = true;
-        L.diag.assign(m, 0.0), L.invDiag.assign(m, 0.0);
-        for (auto& u : L.up) u.assign(m, 0.0);
-        L.x.assign(m, 0.0), L.b.assign(m, 0.0);
-        buildRows(l);
+        L.diagD.assign(m, 0.0);
+        for (auto& u : L.upD) u.assign(m, 0.0);
+        L.diag.assign(m, 0.0f), L.invDiag.assign(m, 0.0f);
+        for (auto& u : L.up) u.assign(m, 0.0f);
+        L.x.assign(m, 0.0f), L.b.assign(m, 0.0f);
+        fillRows(l, L.up[1].data(), L.up[2].data(), zeroRow_.data(), L.rows);
     }
+    Level& F = levels_.front();
+    fillRows(0, F.upD[1].data(), F.upD[2].data(), zeroRowD_.data(), fineRows_);
     const std::size_t n = size();
-    r_.assign(n, 0.0), p_.assign(n, 0.0), q_.assign(n, 0.0);
+    r_.assign(n, 0.0), p_.assign(n, 0.0), q_.assign(n, 0.0), z_.assign(n, 0.0);
     partial_.assign(std::size_t(n2), 0.0);
     const std::size_t mc = levels_.back().cells();
     dense_.assign(mc * mc, 0.0);
 }
 
-void MultigridCg::buildRows(std::size_t l) {
-    Level& L = levels_[l];
+template <class T>
+void MultigridCg::fillRows(std::size_t l, const T* N, const T* Tp, const T* zero,
+                           std::vector<Row<T>>& rows) const {
+    const Level& L = levels_[l];
     const int* n = L.n;
     const std::size_t sy = std::size_t(n[0]), sz = sy * n[1];
-    const double* zero = zeroRow_.data();
-    const double *N = L.up[1].data(), *T = L.up[2].data();
     const int cn0 = l + 1 < levels_.size() ? levels_[l + 1].n[0] : 0;
     const int cn1 = l + 1 < levels_.size() ? levels_[l + 1].n[1] : 0;
-    L.rows.resize(std::size_t(n[1]) * n[2]);
+    rows.resize(std::size_t(n[1]) * n[2]);
     for (int k = 0; k < n[2]; ++k)
         for (int j = 0; j < n[1]; ++j) {
-            Row& r = L.rows[std::size_t(j) + std::size_t(n[1]) * k];
+            Row<T>& r = rows[std::size_t(j) + std::size_t(n[1]) * k];
             r.row = sy * j + sz * k;
             const bool hasS = j > 0 || L.periodic[1], hasN = j + 1 < n[1] || L.periodic[1];
             const bool hasB = k > 0 || L.periodic[2], hasT = k + 1 < n[2] || L.periodic[2];
@@ -67,8 +72,8 @@ void MultigridCg::buildRows(std::size_t l) {
             r.t = hasT ? sy * j + sz * (k + 1 < n[2] ? k + 1 : 0) : r.row;
             r.cS = hasS ? N + r.s : zero;
             r.cN = hasN ? N + r.row : zero;
-            r.cB = hasB ? T + r.b : zero;
-            r.cT = hasT ? T + r.row : zero;
+            r.cB = hasB ? Tp + r.b : zero;
+            r.cT = hasT ? Tp + r.row : zero;
             r.coarse = std::size_t(cn0) * (j / 2 + std::size_t(cn1) * (k / 2));
         }
 }
@@ -77,8 +82,8 @@ void MultigridCg::buildRows(std::size_t l) {
 // between two cells of one aggregate moves into its diagonal (counted from both sides), one
 // between two aggregates adds to theirs.
 void MultigridCg::buildCoarse(const Level& F, Level& C) {
-    std::fill(C.diag.begin(), C.diag.end(), 0.0);
-    for (auto& u : C.up) std::fill(u.begin(), u.end(), 0.0);
+    std::fill(C.diagD.begin(), C.diagD.end(), 0.0);
+    for (auto& u : C.upD) std::fill(u.begin(), u.end(), 0.0);
     for (int k = 0; k < F.n[2]; ++k)
         for (int j = 0; j < F.n[1]; ++j)
             for (int i = 0; i < F.n[0]; ++i) {
@@ -86,19 +91,17 @@ void MultigridCg::buildCoarse(const Level& F, Level& C) {
                 const std::size_t c = i + std::size_t(F.n[0]) * (j + std::size_t(F.n[1]) * k);
                 const std::size_t P =
                     i / 2 + std::size_t(C.n[0]) * (j / 2 + std::size_t(C.n[1]) * (k / 2));
-                C.diag[P] += F.diag[c];
+                C.diagD[P] += F.diagD[c];
                 for (int a = 0; a < 3; ++a) {
-                    const double u = F.up[a][c];
+                    const double u = F.upD[a][c];
                     if (u == 0.0) continue;
                     const int next = I[a] + 1 < F.n[a] ? I[a] + 1 : 0; // periodic wrap
                     if (next / 2 == I[a] / 2)
-                        C.diag[P] -= 2.0 * u;
+                        C.diagD[P] -= 2.0 * u;
                     else
-                        C.up[a][P] += u;
+                        C.upD[a][P] += u;
                 }
             }
-    for (std::size_t c = 0; c < C.cells(); ++c)
-        C.invDiag[c] = C.diag[c] > 0 ? 1.0 / C.diag[c] : 0.0;
 }
 
 // The coarsest operator as a dense matrix, factored A = L Lᵀ in place. A pivot that vanishes
@@ -112,11 +115,11 @@ void MultigridCg::factorCoarsest() {
             for (int i = 0; i < L.n[0]; ++i) {
                 const int I[3] = {i, j, k};
                 const std::size_t c = i + std::size_t(L.n[0]) * (j + std::size_t(L.n[1]) * k);
-                dense_[c * m + c] += L.diag[c];
+                dense_[c * m + c] += L.diagD[c];
                 const std::size_t stride[3] = {1, std::size_t(L.n[0]),
                                                std::size_t(L.n[0]) * L.n[1]};
                 for (int a = 0; a < 3; ++a) {
-                    const double u = L.up[a][c];
+                    const double u = L.upD[a][c];
                     if (u == 0.0) continue;
                     const std::size_t nb =
                         I[a] + 1 < L.n[a] ? c + stride[a] : c - stride[a] * (L.n[a] - 1);
@@ -145,10 +148,10 @@ void MultigridCg::factorCoarsest() {
 
 // Σ coupling · v over the six neighbours of cell i of a row; east, west and the west
 // coupling cW given for the ends of the row (a wall or the periodic wrap).
-static inline double neighbourSum(const double* v, const double* cE, const double* cS,
-                                  const double* cN, const double* cB, const double* cT,
-                                  std::size_t row, std::size_t s, std::size_t n, std::size_t b,
-                                  std::size_t t, int i, int east, int west, double cW) {
+template <class T>
+static inline T neighbourSum(const T* v, const T* cE, const T* cS, const T* cN, const T* cB,
+                             const T* cT, std::size_t row, std::size_t s, std::size_t n,
+                             std::size_t b, std::size_t t, int i, int east, int west, T cW) {
     return cE[i] * v[row + east] + cW * v[row + west] + cS[i] * v[s + i] + cN[i] * v[n + i] +
            cB[i] * v[b + i] + cT[i] * v[t + i];
 }
@@ -158,23 +161,23 @@ static inline double neighbourSum(const double* v, const double* cE, const doubl
 // neighbours are all zero: x = b / diag on the colour, 0 on the other.
 void MultigridCg::smooth(Level& L, int colour, bool fromZero, bool reverse) {
     const int nx = L.n[0], ny = L.n[1];
-    const double *E = L.up[0].data(), *b = L.b.data(), *inv = L.invDiag.data();
-    double* x = L.x.data();
+    const Real *E = L.up[0].data(), *b = L.b.data(), *inv = L.invDiag.data();
+    Real* x = L.x.data();
     if (L.oddPeriodic) {
         // Cells of one colour meet across the wrap, so the order within a colour matters: one
         // thread, and the post-smoothing in the reverse order (the adjoint of the forward
         // sweep), for a symmetric V-cycle.
         auto update = [&](int i, int j, int k) {
             if (((i + j + k) & 1) != colour) return;
-            const Row& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
-            const double* cE = E + w.row;
+            const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
+            const Real* cE = E + w.row;
             const int east = i + 1 < nx ? i + 1 : 0, west = i > 0 ? i - 1 : nx - 1;
-            const double cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : 0.0);
+            const Real cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : Real(0));
             x[w.row + i] = (b[w.row + i] + neighbourSum(x, cE, w.cS, w.cN, w.cB, w.cT, w.row, w.s,
                                                         w.n, w.b, w.t, i, east, west, cW)) *
                            inv[w.row + i];
         };
-        if (fromZero) std::fill(L.x.begin(), L.x.end(), 0.0);
+        if (fromZero) std::fill(L.x.begin(), L.x.end(), Real(0));
         if (reverse) {
             for (int k = L.n[2] - 1; k >= 0; --k)
                 for (int j = ny - 1; j >= 0; --j)
@@ -189,43 +192,48 @@ void MultigridCg::smooth(Level& L, int colour, bool fromZero, bool reverse) {
 #pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
     for (int k = 0; k < L.n[2]; ++k)
         for (int j = 0; j < ny; ++j) {
-            const Row& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
-            const double *cE = E + w.row, *br = b + w.row, *ir = inv + w.row;
-            double* xr = x + w.row;
+            const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
+            const Real *cE = E + w.row, *br = b + w.row, *ir = inv + w.row;
+            Real* xr = x + w.row;
             const int first = (colour + j + k) & 1;
             if (fromZero) {
-                for (int i = 0; i < nx; ++i) xr[i] = 0.0;
+                for (int i = 0; i < nx; ++i) xr[i] = 0;
                 for (int i = first; i < nx; i += 2) xr[i] = br[i] * ir[i];
                 continue;
             }
             auto cellAt = [&](int i) {
                 const int east = i + 1 < nx ? i + 1 : 0, west = i > 0 ? i - 1 : nx - 1;
-                const double cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : 0.0);
+                const Real cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : Real(0));
                 xr[i] = (br[i] + neighbourSum(x, cE, w.cS, w.cN, w.cB, w.cT, w.row, w.s, w.n, w.b,
                                               w.t, i, east, west, cW)) *
                         ir[i];
             };
             if (first == 0) cellAt(0);
-            const double *xS = x + w.s, *xN = x + w.n, *xB = x + w.b, *xT = x + w.t;
+            const Real *xS = x + w.s, *xN = x + w.n, *xB = x + w.b, *xT = x + w.t;
+            const Real *cS = w.cS, *cN = w.cN, *cB = w.cB, *cT = w.cT;
+            // A cell reads only the other colour in its row and its own column elsewhere (its
+            // own x where a wall's zero row stands in for a neighbour row): no iteration reads
+            // what another writes.
+#pragma GCC ivdep
             for (int i = first == 0 ? 2 : 1; i < nx - 1; i += 2)
-                xr[i] = (br[i] + cE[i] * xr[i + 1] + cE[i - 1] * xr[i - 1] + w.cS[i] * xS[i] +
-                         w.cN[i] * xN[i] + w.cB[i] * xB[i] + w.cT[i] * xT[i]) *
+                xr[i] = (br[i] + cE[i] * xr[i + 1] + cE[i - 1] * xr[i - 1] + cS[i] * xS[i] +
+                         cN[i] * xN[i] + cB[i] * xB[i] + cT[i] * xT[i]) *
                         ir[i];
             if (nx > 1 && ((nx - 1) & 1) == first) cellAt(nx - 1);
         }
 }
 
-// out = A v on a level; returns v · out (summed plane by plane, in plane order).
-double MultigridCg::applyDot(const Level& L, const std::vector<double>& v,
-                             std::vector<double>& out) {
+// out = A v on the fine level; returns v · out (summed plane by plane, in plane order).
+double MultigridCg::applyDot(const std::vector<double>& v, std::vector<double>& out) {
+    const Level& L = levels_.front();
     const int nx = L.n[0], ny = L.n[1];
-    const double *E = L.up[0].data(), *d = L.diag.data(), *x = v.data();
+    const double *E = L.upD[0].data(), *d = L.diagD.data(), *x = v.data();
     double* y = out.data();
 #pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
     for (int k = 0; k < L.n[2]; ++k) {
         double dotPlane = 0;
         for (int j = 0; j < ny; ++j) {
-            const Row& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
+            const Row<double>& w = fineRows_[std::size_t(j) + std::size_t(ny) * k];
             const double *xr = x + w.row, *cE = E + w.row, *dr = d + w.row;
             double* yr = y + w.row;
             auto cellAt = [&](int i) {
@@ -237,11 +245,14 @@ double MultigridCg::applyDot(const Level& L, const std::vector<double>& v,
             };
             double rowDot = cellAt(0);
             const double *xS = x + w.s, *xN = x + w.n, *xB = x + w.b, *xT = x + w.t;
-            for (int i = 1; i < nx - 1; ++i) {
-                yr[i] = dr[i] * xr[i] - cE[i] * xr[i + 1] - cE[i - 1] * xr[i - 1] -
-                        w.cS[i] * xS[i] - w.cN[i] * xN[i] - w.cB[i] * xB[i] - w.cT[i] * xT[i];
-                rowDot += xr[i] * yr[i];
-            }
+            const double *cS = w.cS, *cN = w.cN, *cB = w.cB, *cT = w.cT;
+            // The product first and the row's dot after it, in the same order: the product
+            // vectorizes, an ordered sum would not.
+#pragma GCC ivdep
+            for (int i = 1; i < nx - 1; ++i)
+                yr[i] = dr[i] * xr[i] - cE[i] * xr[i + 1] - cE[i - 1] * xr[i - 1] - cS[i] * xS[i] -
+                        cN[i] * xN[i] - cB[i] * xB[i] - cT[i] * xT[i];
+            for (int i = 1; i < nx - 1; ++i) rowDot += xr[i] * yr[i];
             if (nx > 1) rowDot += cellAt(nx - 1);
             dotPlane += rowDot;
         }
@@ -262,20 +273,20 @@ double MultigridCg::sumPlanes() const {
 // (unless an odd periodic axis makes cells of colour 1 neighbours).
 void MultigridCg::restrictResidual(const Level& L, Level& C) {
     const int nx = L.n[0], ny = L.n[1];
-    const double *E = L.up[0].data(), *d = L.diag.data(), *x = L.x.data(), *b = L.b.data();
+    const Real *E = L.up[0].data(), *d = L.diag.data(), *x = L.x.data(), *b = L.b.data();
     const std::size_t cPlane = C.plane();
 #pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
     for (int K = 0; K < C.n[2]; ++K) {
-        double* cb = C.b.data();
+        Real* cb = C.b.data();
         std::fill(cb + cPlane * K, cb + cPlane * (K + 1), 0.0);
         for (int k = 2 * K; k < std::min(2 * K + 2, L.n[2]); ++k)
             for (int j = 0; j < ny; ++j) {
-                const Row& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
-                const double *xr = x + w.row, *cE = E + w.row, *dr = d + w.row, *br = b + w.row;
-                double* cr = cb + w.coarse;
+                const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
+                const Real *xr = x + w.row, *cE = E + w.row, *dr = d + w.row, *br = b + w.row;
+                Real* cr = cb + w.coarse;
                 auto cellAt = [&](int i) {
                     const int east = i + 1 < nx ? i + 1 : 0, west = i > 0 ? i - 1 : nx - 1;
-                    const double cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : 0.0);
+                    const Real cW = i > 0 ? cE[i - 1] : (L.periodic[0] ? cE[nx - 1] : Real(0));
                     cr[i / 2] += br[i] - dr[i] * xr[i] +
                                  neighbourSum(x, cE, w.cS, w.cN, w.cB, w.cT, w.row, w.s, w.n, w.b,
                                               w.t, i, east, west, cW);
@@ -283,11 +294,20 @@ void MultigridCg::restrictResidual(const Level& L, Level& C) {
                 const int first = L.oddPeriodic ? 0 : (j + k) & 1; // the first cell of colour 0
                 const int step = L.oddPeriodic ? 1 : 2;
                 if (first == 0) cellAt(0);
-                const double *xS = x + w.s, *xN = x + w.n, *xB = x + w.b, *xT = x + w.t;
-                for (int i = first == 0 ? step : 1; i < nx - 1; i += step)
-                    cr[i / 2] += br[i] - dr[i] * xr[i] + cE[i] * xr[i + 1] + cE[i - 1] * xr[i - 1] +
-                                 w.cS[i] * xS[i] + w.cN[i] * xN[i] + w.cB[i] * xB[i] +
-                                 w.cT[i] * xT[i];
+                const Real *xS = x + w.s, *xN = x + w.n, *xB = x + w.b, *xT = x + w.t;
+                const Real *cS = w.cS, *cN = w.cN, *cB = w.cB, *cT = w.cT;
+                auto residual = [&](int i) {
+                    return br[i] - dr[i] * xr[i] + cE[i] * xr[i + 1] + cE[i - 1] * xr[i - 1] +
+                           cS[i] * xS[i] + cN[i] * xN[i] + cB[i] * xB[i] + cT[i] * xT[i];
+                };
+                if (step == 2) {
+                    // One cell of colour 0 per aggregate in the row: each adds to its own.
+                    const int end = (nx - first) / 2; // cell 2 A + first < nx − 1
+#pragma GCC ivdep
+                    for (int A = 1 - first; A < end; ++A) cr[A] += residual(2 * A + first);
+                } else {
+                    for (int i = 1; i < nx - 1; ++i) cr[i / 2] += residual(i);
+                }
                 if (nx > 1 && (L.oddPeriodic || ((nx - 1) & 1) == first)) cellAt(nx - 1);
             }
     }
@@ -297,18 +317,20 @@ void MultigridCg::vcycle(std::size_t l) {
     Level& L = levels_[l];
     if (l + 1 == levels_.size()) {
         const std::size_t m = L.cells();
+        double y[kCoarsestCells];             // the coarsest solve in double, as its factor
         for (std::size_t c = 0; c < m; ++c) { // L y = b
             const double lcc = dense_[c * m + c];
             double s = L.b[c];
-            for (std::size_t q = 0; q < c; ++q) s -= dense_[c * m + q] * L.x[q];
-            L.x[c] = lcc > 0 ? s / lcc : 0.0;
+            for (std::size_t q = 0; q < c; ++q) s -= dense_[c * m + q] * y[q];
+            y[c] = lcc > 0 ? s / lcc : 0.0;
         }
         for (std::size_t c = m; c-- > 0;) { // Lᵀ x = y
             const double lcc = dense_[c * m + c];
-            double s = L.x[c];
-            for (std::size_t q = c + 1; q < m; ++q) s -= dense_[q * m + c] * L.x[q];
-            L.x[c] = lcc > 0 ? s / lcc : 0.0;
+            double s = y[c];
+            for (std::size_t q = c + 1; q < m; ++q) s -= dense_[q * m + c] * y[q];
+            y[c] = lcc > 0 ? s / lcc : 0.0;
         }
+        for (std::size_t c = 0; c < m; ++c) L.x[c] = Real(y[c]);
         return;
     }
     Level& C = levels_[l + 1];
@@ -316,14 +338,14 @@ void MultigridCg::vcycle(std::size_t l) {
     restrictResidual(L, C);
     vcycle(l + 1);
     const int nx = L.n[0], ny = L.n[1];
-    const double* cx = C.x.data();
+    const Real* cx = C.x.data();
 #pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
     for (int k = 0; k < L.n[2]; ++k)
         for (int j = 0; j < ny; ++j) {
-            const Row& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
-            double* xr = L.x.data() + w.row;
-            const double* cr = cx + w.coarse;
-            for (int i = 0; i < nx; ++i) xr[i] += kCorrection * cr[i / 2];
+            const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
+            Real* xr = L.x.data() + w.row;
+            const Real* cr = cx + w.coarse;
+            for (int i = 0; i < nx; ++i) xr[i] += Real(kCorrection) * cr[i / 2];
         }
     smooth(L, 1, false, true), smooth(L, 0, false, true);
 }
@@ -342,12 +364,19 @@ void MultigridCg::setUp(const StencilSystem& A) {
                     // A periodic axis of one cell couples the cell to itself, from both sides:
                     // part of its diagonal (as buildCoarse folds couplings within an aggregate).
                     if (F.n[a] == 1 && F.periodic[a]) d -= 2.0 * u, u = 0.0;
-                    F.up[a][c] = u;
+                    F.upD[a][c] = u;
                 }
-                F.diag[c] = d;
-                F.invDiag[c] = d > 0 ? 1.0 / d : 0.0;
+                F.diagD[c] = d;
             }
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) buildCoarse(levels_[l], levels_[l + 1]);
+    for (Level& L : levels_) {
+        const std::size_t m = L.cells();
+        for (std::size_t c = 0; c < m; ++c) {
+            L.diag[c] = Real(L.diagD[c]);
+            L.invDiag[c] = L.diagD[c] > 0 ? Real(1.0 / L.diagD[c]) : Real(0);
+            for (int a = 0; a < 3; ++a) L.up[a][c] = Real(L.upD[a][c]);
+        }
+    }
     factorCoarsest();
 }
 
@@ -356,9 +385,10 @@ void MultigridCg::precondition(const StencilSystem& A, const std::vector<double>
     if (A.diag.size() != size() || r.size() != size())
         throw SimulationError("MultigridCg: system size does not match the grid");
     setUp(A);
-    levels_.front().b = r;
+    Level& F = levels_.front();
+    std::transform(r.begin(), r.end(), F.b.begin(), [](double v) { return Real(v); });
     vcycle(0);
-    z = levels_.front().x;
+    z.assign(F.x.begin(), F.x.end());
 }
 
 SolveStats MultigridCg::solve(const StencilSystem& A, const std::vector<double>& b,
@@ -387,18 +417,21 @@ SolveStats MultigridCg::solve(const StencilSystem& A, const std::vector<double>&
         std::fill(x.begin(), x.end(), 0.0);
         return st;
     }
-    applyDot(F, x, q_);
+    applyDot(x, q_);
     double rr = planeSum([&](std::size_t c) {
         r_[c] = b[c] - q_[c];
         return r_[c] * r_[c];
     });
     const double target = tol * tol * bb;
-    const std::vector<double>& z = F.x; // the preconditioned residual M r
+    const std::vector<double>& z = z_; // the preconditioned residual M r
     auto precondition = [&] {
-        std::swap(F.b, r_);
+#pragma omp parallel for schedule(static) if (parallel)
+        for (std::size_t c = 0; c < n; ++c) F.b[c] = Real(r_[c]);
         vcycle(0);
-        std::swap(F.b, r_);
-        return planeSum([&](std::size_t c) { return r_[c] * z[c]; });
+        return planeSum([&](std::size_t c) {
+            z_[c] = F.x[c];
+            return r_[c] * z_[c];
+        });
     };
     double rz = 0;
     if (rr > target) {
@@ -406,7 +439,7 @@ SolveStats MultigridCg::solve(const StencilSystem& A, const std::vector<double>&
         p_ = z;
     }
     while (rr > target && st.iterations < maxIterations) {
-        const double pq = applyDot(F, p_, q_);
+        const double pq = applyDot(p_, q_);
         if (!(pq > 0)) break;
         const double alpha = rz / pq;
         rr = planeSum([&](std::size_t c) {

@@ -13,6 +13,14 @@
 // correction and black then red after it, so that the V-cycle is symmetric, as CG needs.
 // The coarsest level (≤ 64 cells) is solved exactly by a dense Cholesky factorisation.
 //
+// The V-cycle runs in single precision (Real): a preconditioner need only be a fixed
+// approximation of A⁻¹, one cycle leaves ~30 % of the error, and float rounds at 6·10⁻⁸.
+// Its half-sweeps are bound by the bytes they stream from cache, and float halves them (the
+// pressure solve at 30³: ~15 % faster, the same iterations). CG itself (its vectors, its product
+// with A, its dot products) stays double, so the solve reaches the same tolerance. The operators
+// are formed in double (the Galerkin sums cancel much of each coarse diagonal) and rounded once per
+// solve.
+//
 // The result does not depend on the thread count: a colour's cells never read each other
 // (where an odd periodic axis breaks the colouring, that level smooths serially, forwards
 // before the coarse correction and backwards after it), and dot products are summed plane by
@@ -44,38 +52,48 @@ class MultigridCg {
     static constexpr double kCorrection = 1.6;
 
   private:
+    using Real = float;
     // The neighbour rows of row (j, k): offsets of their values, and the couplings to them
     // (the zero row beyond a wall, where the row's own values are read in place of theirs).
-    struct Row {
+    template <class T> struct Row {
         std::size_t row, s, n, b, t; // this row, and its −y, +y, −z, +z neighbours
-        const double *cS, *cN, *cB, *cT;
+        const T *cS, *cN, *cB, *cT;
         std::size_t coarse; // the first cell of the coarse row it merges into
     };
     struct Level {
         int n[3];
         std::array<bool, 3> periodic;
         bool oddPeriodic = false; // neighbours of one colour across the wrap: smoothed serially
-        std::vector<double> diag, invDiag;
-        std::array<std::vector<double>, 3> up; // coupling to the +x, +y, +z neighbour
-        std::vector<double> x, b;              // the V-cycle's unknowns and sources
-        std::vector<Row> rows;                 // j + n1 k
+        // The operator in double (diagonal, coupling to the +x, +y, +z neighbour), and rounded
+        // for the V-cycle.
+        std::vector<double> diagD;
+        std::array<std::vector<double>, 3> upD;
+        std::vector<Real> diag, invDiag;
+        std::array<std::vector<Real>, 3> up;
+        std::vector<Real> x, b;      // the V-cycle's unknowns and sources
+        std::vector<Row<Real>> rows; // j + n1 k
         std::size_t cells() const { return std::size_t(n[0]) * n[1] * n[2]; }
         std::size_t plane() const { return std::size_t(n[0]) * n[1]; }
     };
+    template <class T>
+    void fillRows(std::size_t l, const T* up1, const T* up2, const T* zero,
+                  std::vector<Row<T>>& rows) const;
     void setUp(const StencilSystem& A);
-    void buildRows(std::size_t l);
     void buildCoarse(const Level& fine, Level& coarse);
     void factorCoarsest();
     void vcycle(std::size_t l); // levels_[l].x ≈ A⁻¹ levels_[l].b
     void smooth(Level& L, int colour, bool fromZero = false, bool reverse = false);
     void restrictResidual(const Level& fine, Level& coarse);
-    double applyDot(const Level& L, const std::vector<double>& v, std::vector<double>& out);
+    // out = A v with the fine operator in double; returns v · out.
+    double applyDot(const std::vector<double>& v, std::vector<double>& out);
     double sumPlanes() const;
 
     std::vector<Level> levels_;
-    std::vector<double> dense_; // the coarsest operator's Cholesky factor, row-major
-    std::vector<double> r_, p_, q_, partial_;
-    std::vector<double> zeroRow_;
+    std::vector<Row<double>> fineRows_; // the fine level's rows into its double operator
+    std::vector<double> dense_;         // the coarsest operator's Cholesky factor, row-major
+    std::vector<double> r_, p_, q_, z_, partial_;
+    std::vector<double> zeroRowD_;
+    std::vector<Real> zeroRow_;
 };
 
 } // namespace granula
