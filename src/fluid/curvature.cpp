@@ -19,6 +19,7 @@ struct CellAccess {
     CellAccess(const Grid& g_, const std::vector<double>& a, const std::array<bool, 3>& p)
         : g(g_), alpha(a), periodic(p), n{g_.nx, g_.ny, g_.nz} {}
     int fix(int d, int v) const {
+        if (v >= 0 && v < n[d]) return v; // most reads: no division
         if (periodic[d]) return ((v % n[d]) + n[d]) % n[d];
         return std::clamp(v, 0, n[d] - 1);
     }

@@ -215,50 +215,45 @@ void FluidSolver::momentumPredictor(double dt) {
         const FaceComponent& uc = u_.c[c];
         FaceComponent& out = work_.c[c];
         out.data = uc.data;
-        const int* ec = unitOffset[c];
         forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
-            const double rho = faceDensity(c, i, j, k);
+            const int I[3] = {i, j, k};
+            // Neighbours by offsets from the face's own index (the same cells and faces as
+            // cell() and the accessors give, the wrap and the clamp at the sides included):
+            // the index arithmetic took as long as the arithmetic.
+            const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
+            const double* u = &uc.data[uc.index(i, j, k)];
+            // One division per face: a division takes as long as a dozen products here.
+            const double invRho = 1.0 / (0.5 * (rho_[cR] + rho_[cL]));
             double acc = props_.gravity[c];
-            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
-            acc += fScale * 0.5 * (force_[cR][c] + force_[cL][c]) / rho;
-            const double u0 = uc(i, j, k);
+            acc += fScale * 0.5 * (force_[cR][c] + force_[cL][c]) * invRho;
+            const double u0 = u[0];
             const double uAdvected = massFluxes_ ? conservativeAdvection(c, i, j, k) : u0;
             for (int d = 0; d < 3; ++d) {
-                const int* ed = unitOffset[d];
+                const FaceComponent& ud = u_.c[d];
+                const double* v = &ud.data[ud.index(i, j, k)];
+                const std::ptrdiff_t sc = ud.stride[c], sd = ud.stride[d];
                 if (opt_.advectMomentum && !massFluxes_) {
-                    const FaceComponent& ud = u_.c[d];
-                    const double a =
-                        d == c
-                            ? u0
-                            : 0.25 * (ud(i, j, k) + ud(i - ec[0], j - ec[1], k - ec[2]) +
-                                      ud(i + ed[0], j + ed[1], k + ed[2]) +
-                                      ud(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2]));
-                    const double up = uc(i + ed[0], j + ed[1], k + ed[2]);
-                    const double dn = uc(i - ed[0], j - ed[1], k - ed[2]);
+                    const double a = d == c ? u0 : 0.25 * (v[0] + v[-sc] + v[sd] + v[sd - sc]);
+                    const double up = u[uc.stride[d]], dn = u[-uc.stride[d]];
                     acc -= a > 0 ? a * (u0 - dn) * rdx : a * (up - u0) * rdx;
                 }
                 if (viscous && !opt_.coupledViscosity && d != c) {
                     // Cross terms ∂_d(η ∂_c u_d), the part of ∇·(η∇uᵀ) kept explicit.
-                    const FaceComponent& ud = u_.c[d];
+                    const std::ptrdiff_t up = cellUp(d, I[d]), dn = cellDown(d, I[d]);
                     const double etaP =
-                        0.25 *
-                        (eta_[cR] + eta_[cL] + eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
-                         eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1], k - ec[2] + ed[2])]);
+                        0.25 * (eta_[cR] + eta_[cL] + eta_[cR + up] + eta_[cL + up]);
                     const double etaM =
-                        0.25 *
-                        (eta_[cR] + eta_[cL] + eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
-                         eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1], k - ec[2] - ed[2])]);
-                    const double gP = ud(i + ed[0], j + ed[1], k + ed[2]) -
-                                      ud(i + ed[0] - ec[0], j + ed[1] - ec[1], k + ed[2] - ec[2]);
-                    const double gM = ud(i, j, k) - ud(i - ec[0], j - ec[1], k - ec[2]);
-                    acc += (etaP * gP - etaM * gM) * rdx2 / rho;
+                        0.25 * (eta_[cR] + eta_[cL] + eta_[cR + dn] + eta_[cL + dn]);
+                    const double gP = v[sd] - v[sd - sc];
+                    const double gM = v[0] - v[-sc];
+                    acc += (etaP * gP - etaM * gM) * rdx2 * invRho;
                 }
             }
             if (drag) {
                 // Scaled like the force: the particles felt their drag for τ, not this Δt.
                 const double K = fScale * 0.5 * (dragK_[cR] + dragK_[cL]);
                 const double b = fScale * 0.5 * (dragB_[cR][c] + dragB_[cL][c]);
-                const double v = (uAdvected + dt * (acc + b / rho)) / (1 + dt * K / rho);
+                const double v = (uAdvected + dt * (acc + b * invRho)) / (1 + dt * K * invRho);
                 out(i, j, k) = v;
                 dragImpulse[c] += dt * (b - K * v);
             } else {
@@ -273,40 +268,37 @@ void FluidSolver::momentumPredictor(double dt) {
 }
 
 double FluidSolver::conservativeAdvection(int c, int i, int j, int k) const {
-    const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
-    const int* ec = unitOffset[c];
+    const int I[3] = {i, j, k};
     const FaceComponent& uc = u_.c[c];
-    // Mass (density × cell volumes) through the d-face F = (f0, f1, f2); on a periodic axis
-    // face −1 is face n − 1.
-    auto mass = [&](int d, int f0, int f1, int f2) {
-        int F[3] = {f0, f1, f2};
-        if (F[d] < 0) F[d] += n[d];
-        return massFlux_.c[d](F[0], F[1], F[2]);
-    };
     // The control volume of face (i, j, k) spans cells L = (i, j, k) − e_c and R = (i, j, k);
-    // through each of its six sides passes the mean of the masses through the two cells'
-    // faces there, carried with the upwind face velocity.
-    const double u0 = uc(i, j, k);
+    // through each of its six sides passes the mean of the masses (density × cell volumes)
+    // through the two cells' faces there, carried with the upwind face velocity. Faces are
+    // reached by offsets from this face's index; on a periodic axis the face or cell before
+    // index 0 is the one at n − 1.
+    const int nc = c == 0 ? grid_.nx : (c == 1 ? grid_.ny : grid_.nz);
+    const double* u = &uc.data[uc.index(i, j, k)];
+    const double u0 = u[0];
     double flux = 0, massOut = 0;
     for (int d = 0; d < 3; ++d) {
-        const int* ed = unitOffset[d];
+        const FaceComponent& md = massFlux_.c[d];
+        const double* m = &md.data[md.index(i, j, k)];
+        const std::ptrdiff_t sc = md.stride[c], sd = md.stride[d];
+        const std::ptrdiff_t back = I[c] > 0 ? -sc : (nc - 1) * sc; // to L's face
         double mM, mP;
         if (d == c) { // sides at the centres of L and R
-            mM = 0.5 * (mass(c, i - ec[0], j - ec[1], k - ec[2]) + mass(c, i, j, k));
-            mP = 0.5 * (mass(c, i, j, k) + mass(c, i + ec[0], j + ec[1], k + ec[2]));
+            mM = 0.5 * (m[back] + m[0]);
+            mP = 0.5 * (m[0] + m[sc]);
         } else { // sides on the d-faces of L and R
-            int L[3] = {i - ec[0], j - ec[1], k - ec[2]};
-            if (L[c] < 0) L[c] += n[c]; // periodic
-            mM = 0.5 * (mass(d, L[0], L[1], L[2]) + mass(d, i, j, k));
-            mP = 0.5 * (mass(d, L[0] + ed[0], L[1] + ed[1], L[2] + ed[2]) +
-                        mass(d, i + ed[0], j + ed[1], k + ed[2]));
+            mM = 0.5 * (m[back] + m[0]);
+            mP = 0.5 * (m[back + sd] + m[sd]);
         }
-        const double upP = mP > 0 ? u0 : uc(i + ed[0], j + ed[1], k + ed[2]);
-        const double upM = mM > 0 ? uc(i - ed[0], j - ed[1], k - ed[2]) : u0;
+        const std::ptrdiff_t ud = uc.stride[d];
+        const double upP = mP > 0 ? u0 : u[ud];
+        const double upM = mM > 0 ? u[-ud] : u0;
         flux += mP * upP - mM * upM;
         massOut += mP - mM;
     }
-    const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
+    const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
     const double rhoBefore = 0.5 * (rhoOld_[cR] + rhoOld_[cL]);
     // rhoBefore − massOut is the new face density (to round-off, the projection's residual
     // and what the VoF clips).
@@ -324,7 +316,6 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
     const double dx2 = grid_.dx * grid_.dx;
     for (int c = 0; c < 3; ++c) {
         JacobiCg& S = *viscousSolver_[c];
-        const int* ec = unitOffset[c];
         int m[3] = {n[0], n[1], n[2]};
         const int shift = periodic_[c] ? 0 : 1;
         m[c] -= shift;
@@ -341,24 +332,18 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
                     int I[3] = {a0, a1, a2};
                     I[c] += shift;
                     const int i = I[0], j = I[1], k = I[2];
-                    const double rho = faceDensity(c, i, j, k);
+                    // Cells by offsets, as in the momentum predictor.
+                    const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
+                    const double rho = 0.5 * (rho_[cR] + rho_[cL]);
                     double diag = rho * dx2 / dt;
-                    const std::size_t cR = cell(i, j, k),
-                                      cL = cell(i - ec[0], j - ec[1], k - ec[2]);
                     for (int d = 0; d < 3; ++d) {
-                        const int* ed = unitOffset[d];
                         double cP, cM;
                         if (d == c) {
                             cP = 2 * eta_[cR], cM = 2 * eta_[cL];
                         } else {
-                            cP = 0.25 * (eta_[cR] + eta_[cL] +
-                                         eta_[cell(i + ed[0], j + ed[1], k + ed[2])] +
-                                         eta_[cell(i - ec[0] + ed[0], j - ec[1] + ed[1],
-                                                   k - ec[2] + ed[2])]);
-                            cM = 0.25 * (eta_[cR] + eta_[cL] +
-                                         eta_[cell(i - ed[0], j - ed[1], k - ed[2])] +
-                                         eta_[cell(i - ec[0] - ed[0], j - ec[1] - ed[1],
-                                                   k - ec[2] - ed[2])]);
+                            const std::ptrdiff_t up = cellUp(d, I[d]), dn = cellDown(d, I[d]);
+                            cP = 0.25 * (eta_[cR] + eta_[cL] + eta_[cR + up] + eta_[cL + up]);
+                            cM = 0.25 * (eta_[cR] + eta_[cL] + eta_[cR + dn] + eta_[cL + dn]);
                         }
                         diag += cP + cM;
                         double offP = cP, offM = cM;

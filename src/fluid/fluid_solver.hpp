@@ -247,6 +247,20 @@ class FluidSolver {
     std::size_t cell(int i, int j, int k) const {
         return grid_.index(wrap(0, i, grid_.nx), wrap(1, j, grid_.ny), wrap(2, k, grid_.nz));
     }
+    // Offsets from cell index v along axis d to its neighbour above or below, as cell()
+    // finds it: across a periodic side the cell at the other end, at a wall the cell itself.
+    std::ptrdiff_t cellUp(int d, int v) const {
+        const int n = d == 0 ? grid_.nx : (d == 1 ? grid_.ny : grid_.nz);
+        const std::ptrdiff_t s =
+            d == 0 ? 1 : (d == 1 ? grid_.nx : std::ptrdiff_t(grid_.nx) * grid_.ny);
+        return v + 1 < n ? s : (periodic_[d] ? -(n - 1) * s : 0);
+    }
+    std::ptrdiff_t cellDown(int d, int v) const {
+        const int n = d == 0 ? grid_.nx : (d == 1 ? grid_.ny : grid_.nz);
+        const std::ptrdiff_t s =
+            d == 0 ? 1 : (d == 1 ? grid_.nx : std::ptrdiff_t(grid_.nx) * grid_.ny);
+        return v > 0 ? -s : (periodic_[d] ? (n - 1) * s : 0);
+    }
     int wrap(int d, int v, int n) const {
         if (v >= 0 && v < n) return v;
         if (periodic_[d]) return v < 0 ? v + n : v - n;

@@ -210,16 +210,32 @@ Vec3 youngsNormal(const Grid& g, const std::vector<double>& alpha, int i, int j,
         if (periodic[d]) return v < 0 ? v + n[d] : (v >= n[d] ? v - n[d] : v);
         return std::clamp(v, 0, n[d] - 1);
     };
-    auto at = [&](int a, int b, int c) { return alpha[g.index(fix(0, a), fix(1, b), fix(2, c))]; };
     static constexpr double w[3] = {1.0, 2.0, 1.0};
     Vec3 grad;
-    for (int p = -1; p <= 1; ++p)
-        for (int q = -1; q <= 1; ++q) {
-            const double wt = w[p + 1] * w[q + 1];
-            grad.x += wt * (at(i + 1, j + p, k + q) - at(i - 1, j + p, k + q));
-            grad.y += wt * (at(i + p, j + 1, k + q) - at(i + p, j - 1, k + q));
-            grad.z += wt * (at(i + p, j + q, k + 1) - at(i + p, j + q, k - 1));
-        }
+    if (i > 0 && j > 0 && k > 0 && i + 1 < n[0] && j + 1 < n[1] && k + 1 < n[2]) {
+        // Inside the box the block needs no wrap or clamp: offsets from the cell (the same
+        // values in the same order, several times faster).
+        const double* a = &alpha[g.index(i, j, k)];
+        const std::ptrdiff_t sy = n[0], sz = std::ptrdiff_t(n[0]) * n[1];
+        for (int p = -1; p <= 1; ++p)
+            for (int q = -1; q <= 1; ++q) {
+                const double wt = w[p + 1] * w[q + 1];
+                grad.x += wt * (a[1 + p * sy + q * sz] - a[-1 + p * sy + q * sz]);
+                grad.y += wt * (a[p + sy + q * sz] - a[p - sy + q * sz]);
+                grad.z += wt * (a[p + q * sy + sz] - a[p + q * sy - sz]);
+            }
+    } else {
+        auto at = [&](int a, int b, int c) {
+            return alpha[g.index(fix(0, a), fix(1, b), fix(2, c))];
+        };
+        for (int p = -1; p <= 1; ++p)
+            for (int q = -1; q <= 1; ++q) {
+                const double wt = w[p + 1] * w[q + 1];
+                grad.x += wt * (at(i + 1, j + p, k + q) - at(i - 1, j + p, k + q));
+                grad.y += wt * (at(i + p, j + 1, k + q) - at(i + p, j - 1, k + q));
+                grad.z += wt * (at(i + p, j + q, k + 1) - at(i + p, j + q, k - 1));
+            }
+    }
     const double len = norm(grad);
     return len > 0 ? grad / len : Vec3(0, 0, 1);
 }
