@@ -65,7 +65,8 @@ VofAdvectionStats VofAdvection::advance(const Grid& g, const BoxBoundaries& bc,
                     maxCfl = std::max(maxCfl, cfl);
                     int D[3] = {i, j, k}; // donor cell
                     if (vel > 0) D[d] -= 1;
-                    D[d] = (D[d] + n[d]) % n[d];
+                    if (D[d] < 0) D[d] += n[d]; // periodic: face 0's donor below is cell n − 1
+                    if (D[d] >= n[d]) D[d] -= n[d];
                     const double f = slabFlux(g, alpha, periodicAxes, D[0], D[1], D[2], d,
                                               vel > 0 ? 1 : -1, std::min(cfl, 1.0));
                     flux_[fidx(i, j, k)] = vel > 0 ? f : -f;
