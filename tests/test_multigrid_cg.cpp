@@ -186,6 +186,23 @@ TEST(MultigridCg, TheSameBitsOnOneAndTwoThreads) {
     }
 }
 
+// The V-cycle runs in single precision, whose range ends near 10⁻⁴⁵ and 10³⁸: a source of those
+// magnitudes (the system in other units) is solved as well, with the same iterations, because
+// the residual is scaled by a power of two before it is rounded.
+TEST(MultigridCg, SolvesSourcesBeyondTheRangeOfSinglePrecision) {
+    const Problem p = makeProblem(12, 10, 8, {false, false, false}, 16, 0.0, 0.3);
+    const Solved ref = solveWithMultigrid(p, 1e-10);
+    for (const double scale : {1e-50, 1e50}) {
+        Problem q = p;
+        for (double& v : q.b) v *= scale;
+        for (double& v : q.xTrue) v *= scale;
+        const Solved s = solveWithMultigrid(q, 1e-10);
+        EXPECT_LT(s.stats.relativeResidual, 1e-10) << scale;
+        EXPECT_EQ(s.stats.iterations, ref.stats.iterations) << scale;
+        EXPECT_LT(s.error, 1e-7 * scale) << scale;
+    }
+}
+
 TEST(MultigridCg, AZeroRightHandSideGivesZero) {
     const Problem p = makeProblem(10, 10, 10, {false, false, false}, 11);
     MultigridCg mg(10, 10, 10, {false, false, false});

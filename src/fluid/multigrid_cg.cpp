@@ -424,12 +424,17 @@ SolveStats MultigridCg::solve(const StencilSystem& A, const std::vector<double>&
     });
     const double target = tol * tol * bb;
     const std::vector<double>& z = z_; // the preconditioned residual M r
+    // The residual enters the V-cycle scaled by a power of two to a norm of order one, so
+    // that float neither underflows nor overflows whatever the system's units; the V-cycle is
+    // linear, and scaling by a power of two is exact, so the result is otherwise the same.
     auto precondition = [&] {
+        const int e = std::ilogb(std::sqrt(rr));
+        const double down = std::ldexp(1.0, -e), up = std::ldexp(1.0, e);
 #pragma omp parallel for schedule(static) if (parallel)
-        for (std::size_t c = 0; c < n; ++c) F.b[c] = Real(r_[c]);
+        for (std::size_t c = 0; c < n; ++c) F.b[c] = Real(r_[c] * down);
         vcycle(0);
         return planeSum([&](std::size_t c) {
-            z_[c] = F.x[c];
+            z_[c] = double(F.x[c]) * up;
             return r_[c] * z_[c];
         });
     };

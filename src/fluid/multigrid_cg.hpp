@@ -19,7 +19,7 @@
 // pressure solve at 30³: ~15 % faster, the same iterations). CG itself (its vectors, its product
 // with A, its dot products) stays double, so the solve reaches the same tolerance. The operators
 // are formed in double (the Galerkin sums cancel much of each coarse diagonal) and rounded once per
-// solve.
+// solve; the residual is scaled by a power of two before it is rounded.
 //
 // The result does not depend on the thread count: a colour's cells never read each other
 // (where an odd periodic axis breaks the colouring, that level smooths serially, forwards
