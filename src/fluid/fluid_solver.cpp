@@ -643,11 +643,12 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
     r.pressureIterations = st.iterations;
     r.pressureResidual = st.relativeResidual;
     for (int c = 0; c < 3; ++c) {
-        const int* ec = unitOffset[c];
         FaceComponent& uc = u_.c[c];
+        const double* beta = system_.off[2 * c].data(); // Δt/ρ_f of the face below each cell
         forFaces(uc, c, periodic_[c], [&](int i, int j, int k) {
-            const std::size_t cR = cell(i, j, k), cL = cell(i - ec[0], j - ec[1], k - ec[2]);
-            uc(i, j, k) -= dt / faceDensity(c, i, j, k) * (p_[cR] - p_[cL]) / dx;
+            const int I[3] = {i, j, k};
+            const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
+            uc(i, j, k) -= beta[cR] * (p_[cR] - p_[cL]) / dx;
         });
     }
     u_.fillGhosts(opt_.boundaries);
