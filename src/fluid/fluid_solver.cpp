@@ -95,7 +95,7 @@ void FluidSolver::updateMaterial() {
 
 double FluidSolver::faceDensity(int c, int i, int j, int k) const {
     const int* e = unitOffset[c];
-    return 0.5 * (rho_[cell(i, j, k)] + rho_[cell(i - e[0], j - e[1], k - e[2])]);
+    return faceDensity(cell(i, j, k), cell(i - e[0], j - e[1], k - e[2]));
 }
 
 TimeStepLimits FluidSolver::timeStepLimits() const {
@@ -223,7 +223,7 @@ void FluidSolver::momentumPredictor(double dt) {
             const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
             const double* u = &uc.data[uc.index(i, j, k)];
             // One division per face: a division takes as long as a dozen products here.
-            const double invRho = 1.0 / (0.5 * (rho_[cR] + rho_[cL]));
+            const double invRho = 1.0 / faceDensity(cR, cL);
             double acc = props_.gravity[c];
             acc += fScale * 0.5 * (force_[cR][c] + force_[cL][c]) * invRho;
             const double u0 = u[0];
@@ -334,7 +334,7 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
                     const int i = I[0], j = I[1], k = I[2];
                     // Cells by offsets, as in the momentum predictor.
                     const std::size_t cR = grid_.index(i, j, k), cL = cR + cellDown(c, I[c]);
-                    const double rho = 0.5 * (rho_[cR] + rho_[cL]);
+                    const double rho = faceDensity(cR, cL);
                     double diag = rho * dx2 / dt;
                     for (int d = 0; d < 3; ++d) {
                         double cP, cM;

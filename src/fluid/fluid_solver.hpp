@@ -235,6 +235,8 @@ class FluidSolver {
     std::exception_ptr project(double dt, StepReport& r,
                                const std::function<void()>& besidePressure);
     double faceDensity(int c, int i, int j, int k) const;
+    // The same for the face between cells cL and cR given by their indices.
+    double faceDensity(std::size_t cR, std::size_t cL) const { return 0.5 * (rho_[cR] + rho_[cL]); }
     // Σ ρ_f v_f ΔV with ρ_f the face mean of the cell densities rho.
     Vec3 momentumOf(const FaceVelocity& v, const std::vector<double>& rho) const;
     void cellVelocityOf(const FaceVelocity& v, std::vector<Vec3>& out) const; // resizes out
