@@ -112,9 +112,9 @@ DryingStepReport DryingRun::step(double maxDt) {
     t0 = std::chrono::steady_clock::now();
     // 4.-5. fluid -> particles, then the DEM sub-steps with the coupling forces at every one.
     // They read the interface, which the fluid step has advected before its projection, and
-    // the new velocity only through the drag: without drag they run beside the pressure
-    // solve (on the second thread), with it after the fluid step. Either way the particles
-    // see the same fields.
+    // the new velocity only through the drag: without drag and with a serial pressure solve
+    // they run beside it (on the second thread), otherwise after the fluid step. Either way
+    // the particles see the same fields.
     double particleSeconds = 0;
     auto particleSteps = [&] {
         const auto s0 = std::chrono::steady_clock::now();

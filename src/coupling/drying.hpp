@@ -116,7 +116,8 @@ class DryingRun {
     const Timing& timing() const { return timing_; }
     void setInitialLiquidVolume(double v) { initialVolume_ = v; } // restart
     // Without drag the DEM sub-steps run beside the fluid's pressure solve (step()); false
-    // runs them after the fluid step, for comparison: the results are the same.
+    // runs them after the fluid step, for comparison: the results are the same wherever the
+    // DEM's loops are serial either way (below its threading threshold).
     void setDemBesidePressure(bool on) { demBesidePressure_ = on; }
     // coupling.reaction_lead, θ in [0, 1]: how far ahead of the particles the reaction is
     // handed to the fluid, in steps (leadReaction). 0 is the paper's explicit exchange.
@@ -127,7 +128,11 @@ class DryingRun {
     Vec3 lentImpulse() const;
     // Per particle, its coupling force F s still lent (for the checkpoint; empty without a lead).
     std::vector<Vec3>& leadImpulse() { return leadImpulse_; }
-    bool demBesidePressure() const { return demBesidePressure_ && !coupling_.params().drag; }
+    // Beside only a serial solve: with the threaded aggregation solver the solve and then the
+    // DEM, each on all threads, take less time than the DEM alone on the second thread.
+    bool demBesidePressure() const {
+        return demBesidePressure_ && !coupling_.params().drag && fluid_->serialPressureSolve();
+    }
 
   private:
     void couplingForces(Particles& p);

@@ -139,6 +139,9 @@ class FluidSolver {
     // the second thread would wait; with one thread it runs after the solve). A drying step
     // runs its DEM sub-steps there when they do not need the new velocity (no drag).
     StepReport step(double dt, const std::function<void()>& besidePressure = {});
+    // Whether the pressure solve keeps to one thread (PFMG) and so leaves the others free
+    // for work beside it; the aggregation solver uses them all.
+    bool serialPressureSolve() const { return !aggregation_; }
     TimeStepLimits timeStepLimits() const;
     double stableTimeStep() const { return timeStepLimits().stable(); }
 
