@@ -28,6 +28,16 @@ std::string tinyDrop() {
     return ss.str();
 }
 
+// The tiny drop's case text with another pressure solver (its file names PFMG).
+std::string withSolver(std::string text, const std::string& solver) {
+    const std::string key = "pressure_solver = \"pfmg\"";
+    const auto at = text.find(key);
+    EXPECT_NE(at, std::string::npos) << "tiny_drop.toml no longer names its pressure solver";
+    if (at != std::string::npos)
+        text.replace(at, key.size(), "pressure_solver = \"" + solver + "\"");
+    return text;
+}
+
 // A drying run of the case text (the tiny drop, or a variant of it).
 DryingSetup buildFromText(const std::string& text) {
     Schema s;
@@ -93,8 +103,7 @@ TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
 // balance at every step, and the same drying within what separates two thread counts.
 TEST(Drying, TinyDropDriesAlikeWithEitherPressureSolver) {
     const Outcome pfmg = dryTinyDrop(1);
-    const Outcome aggregation =
-        dryTinyDrop(1, tinyDrop() + "\n[solver]\npressure_solver = \"aggregation\"\n");
+    const Outcome aggregation = dryTinyDrop(1, withSolver(tinyDrop(), "aggregation"));
     EXPECT_LT(aggregation.liquidLeft, 1e-3);
     EXPECT_TRUE(aggregation.inside);
     EXPECT_LT(aggregation.worstMomentumError, 1e-12);
@@ -131,6 +140,14 @@ TEST(Drying, DemBesideThePressureSolveGivesTheSequentialHistory) {
     std::size_t differ = 0;
     for (std::size_t i = 0; i < beside.size(); ++i) differ += beside[i] != after[i];
     EXPECT_EQ(differ, 0u) << "of " << beside.size() << " values";
+}
+
+// Beside a serial solve only: the aggregation solver threads its own loops, so the DEM then
+// runs after it on all threads; drag needs the new velocity, so the DEM runs after the step.
+TEST(Drying, DemRunsBesideOnlyASerialPressureSolveWithoutDrag) {
+    EXPECT_TRUE(buildFromText(tinyDrop()).run->demBesidePressure());
+    EXPECT_FALSE(buildFromText(withSolver(tinyDrop(), "aggregation")).run->demBesidePressure());
+    EXPECT_FALSE(buildFromText(tinyDrop() + "\n[drag]\nenabled = true\n").run->demBesidePressure());
 }
 
 // The particles' reaction reaches the fluid one step late, on a step of another length: it must

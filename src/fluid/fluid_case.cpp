@@ -64,10 +64,10 @@ void declareFluidKeys(Schema& s) {
         .range(1e-16, 1e-3)
         .defaultsTo(1e-10);
     s.text("solver.pressure_solver",
-           "pfmg (hypre's PFMG-CG) or aggregation (granula's own multigrid CG, "
-           "docs/BENCHMARKS.md)")
+           "aggregation (granula's own multigrid CG, on all threads) or pfmg (hypre's "
+           "PFMG-CG, on one thread, with the DEM sub-steps beside it); docs/BENCHMARKS.md")
         .oneOf({"pfmg", "aggregation"})
-        .defaultsTo(std::string("pfmg"));
+        .defaultsTo(std::string("aggregation"));
     s.real("solver.viscous_tolerance", "", "relative residual of the implicit viscous solves")
         .range(1e-16, 1e-2)
         .defaultsTo(1e-6);
