@@ -5,7 +5,14 @@
 #include "fluid/vof_advection.hpp"
 #include "validation/validation.hpp"
 
+#include "fluid/curvature.hpp"
+#include "fluid/plic.hpp"
+
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <filesystem>
 
@@ -78,6 +85,108 @@ TEST(Evaporation, NeverAddsLiquidAndKeepsAlphaInRange) {
     before = alpha;
     applyEvaporation(g, alpha, kappa, has, p, 1.0);
     EXPECT_EQ(alpha, before);
+}
+
+namespace {
+
+// The sink as a plain serial sweep over the faces (a list of faces, then the sums over it in
+// the list's order): what applyEvaporation computes, however it splits the work.
+std::vector<double> serialEvaporation(const Grid& g, std::vector<double> alpha,
+                                      const std::vector<double>& kappa,
+                                      const std::vector<std::uint8_t>& has,
+                                      const EvaporationParams& p, double dt) {
+    const double rate = 0.5 * p.diffusion * (p.surfaceVapour - p.ambientVapour) / p.liquidDensity;
+    auto kappaNear = [&](int i, int j, int k) {
+        const std::size_t c = g.index(i, j, k);
+        if (has[c]) return kappa[c];
+        double s = 0;
+        int m = 0;
+        for (int r = std::max(k - 1, 0); r <= std::min(k + 1, g.nz - 1); ++r)
+            for (int q = std::max(j - 1, 0); q <= std::min(j + 1, g.ny - 1); ++q)
+                for (int a = std::max(i - 1, 0); a <= std::min(i + 1, g.nx - 1); ++a)
+                    if (has[g.index(a, q, r)]) s += kappa[g.index(a, q, r)], ++m;
+        return m ? s / m : 0.0;
+    };
+    struct Face {
+        std::size_t primary, secondary;
+        double amount;
+    };
+    std::vector<Face> faces;
+    std::vector<double> demand(g.cells(), 0.0), extra(g.cells(), 0.0);
+    const int n[3] = {g.nx, g.ny, g.nz};
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i)
+                for (int d = 0; d < 3; ++d) {
+                    const int idx[3] = {i, j, k};
+                    if (idx[d] + 1 >= n[d]) continue;
+                    int nb[3] = {i, j, k};
+                    nb[d] += 1;
+                    const std::size_t c = g.index(i, j, k), cn = g.index(nb[0], nb[1], nb[2]);
+                    const double jump = std::abs(alpha[cn] - alpha[c]);
+                    if (jump <= kAlphaEps) continue;
+                    const double kf = 0.5 * (kappaNear(i, j, k) + kappaNear(nb[0], nb[1], nb[2]));
+                    if (kf <= 0) continue;
+                    const std::size_t lo = alpha[c] <= alpha[cn] ? c : cn, hi = lo == c ? cn : c;
+                    const std::size_t primary = alpha[lo] > kAlphaEps ? lo : hi;
+                    const int* P = primary == c ? idx : nb;
+                    const Vec3 nrm = youngsNormal(g, alpha, P[0], P[1], P[2]);
+                    const double l1 = std::abs(nrm.x) + std::abs(nrm.y) + std::abs(nrm.z);
+                    const double area = jump * g.dx * g.dx / std::max(l1, 1.0);
+                    const double amount = rate * kf * area / g.cellVolume() * dt;
+                    faces.push_back({primary, primary == lo ? hi : lo, amount});
+                    demand[primary] += amount;
+                }
+    for (const auto& f : faces) {
+        const double served =
+            demand[f.primary] > alpha[f.primary] ? alpha[f.primary] / demand[f.primary] : 1.0;
+        if (served < 1.0) extra[f.secondary] += f.amount * (1.0 - served);
+    }
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+        const double want = std::min(demand[c], alpha[c]) + extra[c];
+        if (want > 0) alpha[c] -= std::min(want, alpha[c]);
+    }
+    return alpha;
+}
+
+} // namespace
+
+// The sink's sums run per cell over its faces, threaded: the same bits as the serial sweep over
+// a face list, on one thread and on two, on a ragged drop with a step long enough to empty
+// some cells before their faces are served (the excess passed to the other cell).
+TEST(Evaporation, ThreadedSinkGivesTheSerialSweepsBits) {
+    Grid g;
+    g.nx = g.ny = g.nz = 24; // above the threading threshold
+    g.dx = 1e-5;
+    std::vector<double> alpha, kappa(g.cells(), 0.0);
+    fillSphere(g, {12e-5, 12e-5, 12e-5}, 8e-5, alpha, 4);
+    std::vector<std::uint8_t> has(g.cells(), 0);
+    unsigned seed = 12345;
+    auto uniform = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+        if (alpha[c] > 0 && alpha[c] < 1) alpha[c] = std::min(1.0, alpha[c] * (0.5 + uniform()));
+        if (alpha[c] > 0 && alpha[c] < 1 && uniform() < 0.8)
+            has[c] = 1, kappa[c] = (uniform() - 0.1) * 4e4; // a few concave cells
+    }
+    EvaporationParams p;
+    const double dt = 2e-3; // empties thin cells: the excess path runs
+    const std::vector<double> reference = serialEvaporation(g, alpha, kappa, has, p, dt);
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        std::vector<double> a = alpha;
+        EvaporationWorkspace work;
+        const EvaporationStats st = applyEvaporation(g, a, kappa, has, p, dt, 0.0, work);
+        EXPECT_GT(st.limited, 0) << "no cell was emptied: the excess path did not run";
+        std::size_t differ = 0;
+        for (std::size_t c = 0; c < g.cells(); ++c) differ += a[c] != reference[c];
+        EXPECT_EQ(differ, 0u) << "cells differing from the serial sweep on " << threads
+                              << " threads";
+        // Again with the same workspace: nothing of the last call is left in it.
+        std::vector<double> b = alpha;
+        applyEvaporation(g, b, kappa, has, p, dt, 0.0, work);
+        EXPECT_EQ(a, b);
+    }
+    omp_set_num_threads(1);
 }
 
 TEST(FluidOscillatingDrop, ReducedFrequencyMatchesLamb) {

@@ -98,8 +98,9 @@ DryingStepReport DryingRun::step(double maxDt) {
             const std::vector<std::uint8_t> has(g.cells(), 1);
             r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), kappa, has, evap_, r.dt);
         } else {
-            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),
-                                             fluid_->hasCurvature(), evap_, r.dt, fallback);
+            r.evaporation =
+                applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),
+                                 fluid_->hasCurvature(), evap_, r.dt, fallback, evapWork_);
         }
         fluid_->alphaChangedBeforeStep();
         if (budget) {

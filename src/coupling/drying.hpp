@@ -145,6 +145,7 @@ class DryingRun {
     ParticleSurfaceCoupling coupling_;
     bool evaporation_;
     EvaporationParams evap_;
+    EvaporationWorkspace evapWork_;
     double demDt_;
     bool reactionToLiquid_;
     bool demBesidePressure_ = true;

@@ -35,6 +35,13 @@ struct EvaporationStats {
     int limited = 0;          // cells emptied before the full sink (α would go negative)
 };
 
+// Scratch of applyEvaporation, kept by a caller that applies it every step (no allocation then).
+struct EvaporationWorkspace {
+    std::vector<double> amount[3];         // the sink of the face towards +x, +y, +z of a cell
+    std::vector<std::uint8_t> fromThis[3]; // whether that face takes it from this cell first
+    std::vector<double> demand, extra;
+};
+
 // Apply the sink over dt to alpha in place; kappa/hasKappa from the fluid solver.
 // fallbackCurvature (1/m) stands in where neither a cell nor its neighbours have a curvature
 // estimate: the last cells of
@@ -45,5 +52,10 @@ EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
                                   const std::vector<std::uint8_t>& hasKappa,
                                   const EvaporationParams& p, double dt,
                                   double fallbackCurvature = 0.0);
+EvaporationStats applyEvaporation(const Grid& g, std::vector<double>& alpha,
+                                  const std::vector<double>& kappa,
+                                  const std::vector<std::uint8_t>& hasKappa,
+                                  const EvaporationParams& p, double dt, double fallbackCurvature,
+                                  EvaporationWorkspace& work);
 
 } // namespace granula
