@@ -796,19 +796,29 @@ double FluidSolver::maxSpeed() const {
     return fastestFace().speed;
 }
 
+// The first face, in storage order, of the largest |u|, or the first that is not finite. Each
+// plane's own peak is found first (threaded); taking them in order by the same rule gives the
+// serial sweep's face.
 FluidSolver::FacePeak FluidSolver::fastestFace() const {
+    auto consider = [](FacePeak& peak, double v, int c, int i, int j, int k) {
+        if (!(v <= peak.speed)) { // also the first NaN, which then stays
+            if (!std::isfinite(peak.speed)) return;
+            peak.speed = v, peak.axis = c, peak.i = i, peak.j = j, peak.k = k;
+        }
+    };
     FacePeak peak;
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
-        for (int k = 0; k < uc.n[2]; ++k)
+        const int planes = uc.n[2];
+        planePeaks_.assign(std::size_t(planes), FacePeak{});
+        const bool big = std::size_t(uc.n[0]) * uc.n[1] * uc.n[2] > kParallelCells;
+#pragma omp parallel for schedule(static) if (big)
+        for (int k = 0; k < planes; ++k) {
+            FacePeak& p = planePeaks_[std::size_t(k)];
             for (int j = 0; j < uc.n[1]; ++j)
-                for (int i = 0; i < uc.n[0]; ++i) {
-                    const double v = std::abs(uc(i, j, k));
-                    if (!(v <= peak.speed)) { // also the first NaN, which then stays
-                        if (!std::isfinite(peak.speed)) continue;
-                        peak.speed = v, peak.axis = c, peak.i = i, peak.j = j, peak.k = k;
-                    }
-                }
+                for (int i = 0; i < uc.n[0]; ++i) consider(p, std::abs(uc(i, j, k)), c, i, j, k);
+        }
+        for (const FacePeak& p : planePeaks_) consider(peak, p.speed, p.axis, p.i, p.j, p.k);
     }
     Vec3 x = grid_.cellCentre(peak.i, peak.j, peak.k);
     x[peak.axis] -= 0.5 * grid_.dx;

@@ -297,6 +297,7 @@ class FluidSolver {
     VofAdvection vof_;
     std::unique_ptr<StructSolver> pfmg_; // one of the two pressure solvers
     std::unique_ptr<MultigridCg> aggregation_;
+    mutable std::vector<FacePeak> planePeaks_; // fastestFace's scratch
     std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;
     StencilSystem system_;
     std::vector<double> rhs_, x_;
