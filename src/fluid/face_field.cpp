@@ -5,16 +5,23 @@ namespace granula {
 
 namespace {
 
-// Visit every padded index of the two axes other than d.
+// Visit every padded index of the two axes other than d, the rows q shared among the threads
+// of an enclosing parallel region (a work-sharing loop, with its barrier at the end).
 template <class F> void forPlane(const FaceComponent& f, int d, F&& fn) {
     const int a = (d + 1) % 3, b = (d + 2) % 3;
+#pragma omp for schedule(static)
     for (int q = -1; q <= f.n[b]; ++q)
         for (int p = -1; p <= f.n[a]; ++p) fn(a, p, b, q);
 }
 
 } // namespace
 
+// Within one axis d the ghost layers written and the interior layers read are apart, so its
+// rows may run in any order; the axes run one after the other (a later axis's ghosts read the
+// earlier one's at the edges), as the barrier after each loop keeps them.
 void FaceVelocity::fillGhosts(const BoxBoundaries& bc) {
+    const bool big = c[0].data.size() > kParallelCells;
+#pragma omp parallel if (big)
     for (int comp = 0; comp < 3; ++comp) {
         FaceComponent& f = c[comp];
         for (int d = 0; d < 3; ++d) {
