@@ -169,11 +169,13 @@ TEST(MultigridCg, ConvergesInAsFewIterationsAsPfmgAndToTheSameSolution) {
 }
 
 TEST(MultigridCg, TheSameBitsOnOneAndTwoThreads) {
-    // 24 x 24 x 20 = 11520 cells > kParallelCells: the fine level's loops are threaded.
+    // 32 x 32 x 28 cells > kParallelCells: the fine level's loops are threaded, and so are
+    // those of the first coarse level, 16 x 16 x 14 = 3584 cells (above the levels' 2048).
     for (std::array<bool, 3> per :
          {std::array<bool, 3>{false, false, false}, std::array<bool, 3>{true, true, true}}) {
-        const Problem p = makeProblem(24, 24, 20, per, 10, 0.0, 0.3);
+        const Problem p = makeProblem(32, 32, 28, per, 10, 0.0, 0.3);
         ASSERT_GT(p.b.size(), kParallelCells);
+        ASSERT_GT(p.b.size() / 8, 2048u);
         const int threads = omp_get_max_threads();
         omp_set_num_threads(1);
         const Solved one = solveWithMultigrid(p);

@@ -9,6 +9,11 @@
 
 namespace granula {
 
+// Levels above this many cells are smoothed and restricted on all threads. Below the fluid's
+// threshold: a 15³ level's half-sweep is short, but it runs eight times in a V-cycle and
+// the threads are already waiting at the barrier.
+constexpr std::size_t kParallelLevel = 2048;
+
 namespace {
 
 constexpr std::size_t kCoarsestCells = 64;
@@ -189,7 +194,7 @@ void MultigridCg::smooth(Level& L, int colour, bool fromZero, bool reverse) {
         }
         return;
     }
-#pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
+#pragma omp parallel for schedule(static) if (L.cells() > kParallelLevel)
     for (int k = 0; k < L.n[2]; ++k)
         for (int j = 0; j < ny; ++j) {
             const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
@@ -229,7 +234,7 @@ double MultigridCg::applyDot(const std::vector<double>& v, std::vector<double>& 
     const int nx = L.n[0], ny = L.n[1];
     const double *E = L.upD[0].data(), *d = L.diagD.data(), *x = v.data();
     double* y = out.data();
-#pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
+#pragma omp parallel for schedule(static) if (L.cells() > kParallelLevel)
     for (int k = 0; k < L.n[2]; ++k) {
         double dotPlane = 0;
         for (int j = 0; j < ny; ++j) {
@@ -275,7 +280,7 @@ void MultigridCg::restrictResidual(const Level& L, Level& C) {
     const int nx = L.n[0], ny = L.n[1];
     const Real *E = L.up[0].data(), *d = L.diag.data(), *x = L.x.data(), *b = L.b.data();
     const std::size_t cPlane = C.plane();
-#pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
+#pragma omp parallel for schedule(static) if (L.cells() > kParallelLevel)
     for (int K = 0; K < C.n[2]; ++K) {
         Real* cb = C.b.data();
         std::fill(cb + cPlane * K, cb + cPlane * (K + 1), 0.0);
@@ -339,7 +344,7 @@ void MultigridCg::vcycle(std::size_t l) {
     vcycle(l + 1);
     const int nx = L.n[0], ny = L.n[1];
     const Real* cx = C.x.data();
-#pragma omp parallel for schedule(static) if (L.cells() > kParallelCells)
+#pragma omp parallel for schedule(static) if (L.cells() > kParallelLevel)
     for (int k = 0; k < L.n[2]; ++k)
         for (int j = 0; j < ny; ++j) {
             const Row<Real>& w = L.rows[std::size_t(j) + std::size_t(ny) * k];
