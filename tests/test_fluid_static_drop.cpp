@@ -49,6 +49,7 @@ TEST(FluidStaticDrop, BothPressureSolversHoldTheSameDrop) {
     c.fluid.liquidViscosity = 0.1;
     c.endTime = 2 * 0.1 * c.radius / 0.0707; // two visco-capillary times
     c.samples = 10;
+    c.pressureSolver = PressureSolver::Pfmg;
     const StaticDropResult pfmg = runStaticDrop(c);
     c.pressureSolver = PressureSolver::Aggregation;
     const StaticDropResult aggregation = runStaticDrop(c);

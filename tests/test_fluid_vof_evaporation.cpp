@@ -153,13 +153,15 @@ std::vector<double> serialEvaporation(const Grid& g, std::vector<double> alpha,
 
 // The sink's sums run per cell over its faces, threaded: the same bits as the serial sweep over
 // a face list, on one thread and on two, on a ragged drop with a step long enough to empty
-// some cells before their faces are served (the excess passed to the other cell).
+// some cells before their faces are served (the excess passed to the other cell), with the
+// drop against two walls of a box whose axes all differ.
 TEST(Evaporation, ThreadedSinkGivesTheSerialSweepsBits) {
     Grid g;
-    g.nx = g.ny = g.nz = 24; // above the threading threshold
+    g.nx = 26, g.ny = 24, g.nz = 22; // above the threading threshold, no two axes alike
     g.dx = 1e-5;
     std::vector<double> alpha, kappa(g.cells(), 0.0);
-    fillSphere(g, {12e-5, 12e-5, 12e-5}, 8e-5, alpha, 4);
+    // A drop cut by the x- and z- walls, so that faces at the walls carry a sink too.
+    fillSphere(g, {6e-5, 12e-5, 7e-5}, 8e-5, alpha, 4);
     std::vector<std::uint8_t> has(g.cells(), 0);
     unsigned seed = 12345;
     auto uniform = [&] { return (seed = seed * 1103515245u + 12345u) / 4294967296.0; };

@@ -96,7 +96,8 @@ DryingStepReport DryingRun::step(double maxDt) {
         if (rEq < 2.0 * g.dx) {
             const std::vector<double> kappa(g.cells(), fallback);
             const std::vector<std::uint8_t> has(g.cells(), 1);
-            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), kappa, has, evap_, r.dt);
+            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), kappa, has, evap_, r.dt,
+                                             0.0, evapWork_);
         } else {
             r.evaporation =
                 applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),

@@ -810,15 +810,17 @@ FluidSolver::FacePeak FluidSolver::fastestFace() const {
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         const int planes = uc.n[2];
-        planePeaks_.assign(std::size_t(planes), FacePeak{});
+        // Local, so that the const method stays safe to call from two threads at once.
+        std::vector<FacePeak> planePeaks(static_cast<std::size_t>(planes));
         const bool big = std::size_t(uc.n[0]) * uc.n[1] * uc.n[2] > kParallelCells;
 #pragma omp parallel for schedule(static) if (big)
         for (int k = 0; k < planes; ++k) {
-            FacePeak& p = planePeaks_[std::size_t(k)];
+            FacePeak p;
             for (int j = 0; j < uc.n[1]; ++j)
                 for (int i = 0; i < uc.n[0]; ++i) consider(p, std::abs(uc(i, j, k)), c, i, j, k);
+            planePeaks[std::size_t(k)] = p;
         }
-        for (const FacePeak& p : planePeaks_) consider(peak, p.speed, p.axis, p.i, p.j, p.k);
+        for (const FacePeak& p : planePeaks) consider(peak, p.speed, p.axis, p.i, p.j, p.k);
     }
     Vec3 x = grid_.cellCentre(peak.i, peak.j, peak.k);
     x[peak.axis] -= 0.5 * grid_.dx;

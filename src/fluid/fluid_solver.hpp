@@ -58,9 +58,9 @@ struct FluidOptions {
     double cfl = 0.3;             // advective Courant number (≤ 0.5 keeps the VoF bounded)
     double capillaryFactor = 1.0; // fraction of √(ρ̄Δx³/(2πσ)) used
     double pressureTolerance = 1e-10;
-    // The pressure solve: hypre's PFMG-CG, or granula's aggregation-multigrid CG (MultigridCg,
-    // fewer operations per iteration for about as many iterations; docs/BENCHMARKS.md).
-    PressureSolver pressureSolver = PressureSolver::Pfmg;
+    // The pressure solve: granula's aggregation-multigrid CG (MultigridCg, threaded), or hypre's
+    // PFMG-CG (serial); the case key solver.pressure_solver. docs/BENCHMARKS.md.
+    PressureSolver pressureSolver = PressureSolver::Aggregation;
     double viscousTolerance = 1e-6;
     // Remove the net force of the discrete surface tension (see project()).
     bool conserveSurfaceMomentum = true;
@@ -137,7 +137,8 @@ class FluidSolver {
     // besidePressure: work that reads none of what the projection writes (u, p), run beside
     // the pressure solve, on a second thread where there is one (hypre's solve is serial, so
     // the second thread would wait; with one thread it runs after the solve). A drying step
-    // runs its DEM sub-steps there when they do not need the new velocity (no drag).
+    // runs its DEM sub-steps there when they do not need the new velocity (no drag) and the
+    // solve is serial (serialPressureSolve()); the threaded aggregation solve wants them all.
     StepReport step(double dt, const std::function<void()>& besidePressure = {});
     // Whether the pressure solve keeps to one thread (PFMG) and so leaves the others free
     // for work beside it; the aggregation solver uses them all.
@@ -297,7 +298,6 @@ class FluidSolver {
     VofAdvection vof_;
     std::unique_ptr<StructSolver> pfmg_; // one of the two pressure solvers
     std::unique_ptr<MultigridCg> aggregation_;
-    mutable std::vector<FacePeak> planePeaks_; // fastestFace's scratch
     std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;
     StencilSystem system_;
     std::vector<double> rhs_, x_;

@@ -15,9 +15,9 @@ struct StaticDropConfig {
     double box = 1e-3;      // m
     double radius = 2.5e-4; // m
     FluidProperties fluid;
-    double endTime = 2e-3; // s
-    int samples = 100;     // rows of the Ca(t) history
-    PressureSolver pressureSolver = PressureSolver::Pfmg;
+    double endTime = 2e-3;                                       // s
+    int samples = 100;                                           // rows of the Ca(t) history
+    PressureSolver pressureSolver = PressureSolver::Aggregation; // as a case's default
 };
 
 struct StaticDropResult {
