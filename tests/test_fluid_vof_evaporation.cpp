@@ -173,6 +173,7 @@ TEST(Evaporation, ThreadedSinkGivesTheSerialSweepsBits) {
     EvaporationParams p;
     const double dt = 2e-3; // empties thin cells: the excess path runs
     const std::vector<double> reference = serialEvaporation(g, alpha, kappa, has, p, dt);
+    const int threadsBefore = omp_get_max_threads();
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         std::vector<double> a = alpha;
@@ -188,7 +189,7 @@ TEST(Evaporation, ThreadedSinkGivesTheSerialSweepsBits) {
         applyEvaporation(g, b, kappa, has, p, dt, 0.0, work);
         EXPECT_EQ(a, b);
     }
-    omp_set_num_threads(1);
+    omp_set_num_threads(threadsBefore);
 }
 
 TEST(FluidOscillatingDrop, ReducedFrequencyMatchesLamb) {

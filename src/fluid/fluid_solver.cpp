@@ -807,11 +807,14 @@ FluidSolver::FacePeak FluidSolver::fastestFace() const {
         }
     };
     FacePeak peak;
+    // Local, so that the const method stays safe to call from two threads at once; one
+    // allocation a call, sized for the component with the most planes.
+    std::vector<FacePeak> planePeaks;
+    planePeaks.reserve(std::size_t(std::max({u_.c[0].n[2], u_.c[1].n[2], u_.c[2].n[2]})));
     for (int c = 0; c < 3; ++c) {
         const FaceComponent& uc = u_.c[c];
         const int planes = uc.n[2];
-        // Local, so that the const method stays safe to call from two threads at once.
-        std::vector<FacePeak> planePeaks(static_cast<std::size_t>(planes));
+        planePeaks.assign(std::size_t(planes), FacePeak{});
         const bool big = std::size_t(uc.n[0]) * uc.n[1] * uc.n[2] > kParallelCells;
 #pragma omp parallel for schedule(static) if (big)
         for (int k = 0; k < planes; ++k) {
