@@ -225,6 +225,54 @@ TEST(DryingStall, ADryGranuleThatHasSettledEndsThoughTheFilmsStillDry) {
     EXPECT_TRUE(plain.stalled());
 }
 
+TEST(DryingStall, WithNoLiquidLossOnlyADrySettledGranuleStalls) {
+    // The short windows' check of a dry granule (drying.dry_granule_window): a loss limit of 0
+    // judges no liquid. A drop at rest that loses nothing, or gains a little by round-off,
+    // does not stall on it; a dry granule that has settled does, however fast the films dry.
+    // (Its windows' ends alone here: fitOnly off.)
+    const double w = 0.05 * kDryingTime;
+    const DryingStallLimits dryOnly{w, 0.0, 1e-4};
+    DryingStall held(dryOnly);
+    held.check(0.0, 0.3, 2e-4);
+    EXPECT_FALSE(held.check(w, 0.3, 2e-4));
+    EXPECT_FALSE(held.check(2 * w, 0.3 * (1 + 1e-12), 2e-4));
+    EXPECT_FALSE(held.stalled());
+    DryingStall dry(dryOnly);
+    dry.check(0.0, 0.06, 2e-4, true);
+    EXPECT_FALSE(dry.check(w, 0.03, 2e-4 * (1 + 1e-3), true)); // still settling
+    ASSERT_TRUE(dry.check(2 * w, 0.015, 2e-4 * (1 + 1e-3 + 1e-5), true));
+    EXPECT_TRUE(dry.dryGranule());
+    EXPECT_NEAR(dry.lossFraction(), 0.5, 1e-12);
+    // Its windows end at multiples of its own length.
+    EXPECT_EQ(DryingStall(dryOnly).windowEndsUpTo(3 * w + 1e-9).size(), 4u);
+}
+
+TEST(DryingStall, FitOnlySettlesAlongALineThroughEnoughRowsAndNotByTwoEnds) {
+    const double w = 0.05 * kDryingTime;
+    const DryingStallLimits fitOnly{w, 0.0, 1e-4, true};
+    // Two ends that agree, and nothing between them: not judged.
+    DryingStall ends(fitOnly);
+    ends.check(0.0, 0.05, 2e-4, true);
+    EXPECT_FALSE(ends.check(w, 0.04, 2e-4, true));
+    EXPECT_FALSE(ends.check(2 * w, 0.03, 2e-4, true));
+    // The same granule on the rows between them (a row every w/30): settled at the first
+    // window judged.
+    DryingStall rows(fitOnly);
+    rows.check(0.0, 0.05, 2e-4, true);
+    bool stalled = false;
+    double when = 0;
+    for (int k = 1; k <= 90 && !stalled; ++k) {
+        const double t = k * w / 30;
+        if (rows.due(t))
+            stalled = rows.check(t, 0.05 - 1e-4 * k, 2e-4, true), when = t;
+        else
+            rows.sample(t, 2e-4);
+    }
+    EXPECT_TRUE(stalled);
+    EXPECT_NEAR(when, w, 1e-12);
+    EXPECT_GT(rows.fittedRows(), 10.0);
+}
+
 namespace {
 // A granule struck by the flow: its size fluctuates by `a` of itself about a trend from history
 // row to row, with no period that the windows' ends could share (sin of 1.3 rows).

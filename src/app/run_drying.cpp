@@ -101,6 +101,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const bool vtk = c.boolean("output.vtk");
     // Stalled drying is judged over windows of the d²-law's drying time (none without it).
     DryingStallLimits stallLimits;
+    double dryingTime = 0; // the d²-law's, the windows' unit
     {
         const EvaporationParams e = readEvaporation(c);
         const double speedup = c.real("evaporation.speedup");
@@ -114,7 +115,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         stallLimits.shrinkage = c.real("drying.stall_shrinkage");
         if (c.boolean("evaporation.enabled") && e.d2Slope() < 0 && w > 0) {
             const double r0 = b.fluid.dropRadius;
-            stallLimits.window = w * r0 * r0 / (-e.d2Slope() * speedup);
+            dryingTime = r0 * r0 / (-e.d2Slope() * speedup);
+            stallLimits.window = w * dryingTime;
             if (stallLimits.liquidLoss >= d2LawLeastLoss(w))
                 fmt::print(stderr,
                            "warning: drying.stall_liquid_loss = {:g} is not below the {:.3g} of "
@@ -125,6 +127,28 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
     }
     DryingStall stall(stallLimits);
+    // A dry granule is judged over shorter windows as well. With no liquid on it only the
+    // flow still moves it, and the films a drop left on the walls, flat as they are, dry
+    // slowly or not at all (MODEL.md eq. 12): the base case's granule had dried at 0.37 s,
+    // its size settled by 0.40 s, and the stall window's end at 0.62 s waited for 2 % of the
+    // liquid on a wall. The liquid is not judged there (a loss of 0), only the granule.
+    DryingStallLimits dryLimits;
+    {
+        const double w = c.real("drying.dry_granule_window");
+        if (w > 0 && w < 0.01)
+            c.fail("drying.dry_granule_window",
+                   fmt::format("{:g} is too short a window to judge a granule by: allowed 0 (only "
+                               "at the stall window's ends) or 0.01 to 10 drying times",
+                               w));
+        if (stall.enabled() && endWhenGranuleDry && w > 0) {
+            dryLimits.window = w * dryingTime;
+            dryLimits.liquidLoss = 0;
+            dryLimits.shrinkage = stallLimits.shrinkage;
+            dryLimits.fitOnly = true;
+        }
+    }
+    DryingStall dryCheck(dryLimits);
+    auto stalled = [&] { return stall.stalled() || dryCheck.stalled(); };
 
     ParticleSnapshots snaps(o.outputDir);
     PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
@@ -246,6 +270,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             }
             if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
+        if (dryCheck.enabled()) {
+            const double t = fluid.time();
+            const auto how = r.has("run.dry_check")
+                                 ? dryCheck.restore(r.read<double>("run.dry_check"))
+                                 : DryingStall::Restored::No;
+            // Without its state (another window, or a checkpoint of a version without the
+            // check), the next window end takes the reference and the window after it is the
+            // first judged: the stall window's check still ends the run as it did.
+            if (how == DryingStall::Restored::No)
+                dryCheck.restoreWithoutReference(dryCheck.windowEndsUpTo(t).back() +
+                                                 dryCheck.limits().window);
+        }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
         fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
@@ -321,6 +357,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         w.value("run.history_interval", histEvery);
         w.value("run.wall_seconds", wallSoFar());
         if (stall.enabled()) w.write("run.stall", stall.state());
+        if (dryCheck.enabled()) w.write("run.dry_check", dryCheck.state());
         if (budget) w.write("budget.momentum", budgetTerms());
         w.commit();
     };
@@ -448,6 +485,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         dem.computeForces();
         record(true);
         if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.granule().radiusOfGyration);
+        if (dryCheck.enabled())
+            dryCheck.check(0.0, run.liquidLeft(), run.granule().radiusOfGyration);
     }
     installStopHandler();
     Progress progress(endTime);
@@ -465,10 +504,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     double lastLoss = 0.0; // liquid fraction the last step evaporated
     // A finished run that goes on (a later end time, the stall check off) is unfinished again
     // until it ends: its granule.json, which tells a sweep it is done, goes until then.
-    if (o.restart && fluid.time() < endTime * (1 - 1e-12) && !dry() && !stall.stalled() &&
+    if (o.restart && fluid.time() < endTime * (1 - 1e-12) && !dry() && !stalled() &&
         std::filesystem::remove(o.outputDir / "granule.json"))
         fmt::print("the run goes on: its granule.json is written again when it ends\n");
-    while (fluid.time() < endTime * (1 - 1e-12) && !dry() && !stall.stalled()) {
+    while (fluid.time() < endTime * (1 - 1e-12) && !dry() && !stalled()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
         const double stable = fluid.stableTimeStep(); // a pass over the grid: once
@@ -502,19 +541,20 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         std::optional<DryingRun::Granule> rowGranule;
         if (onHistoryTime && stall.enabled()) {
             rowGranule = run.granule();
-            if (stall.due(fluid.time())) {
-                // A dry granule: none of the liquid within a cell of it, once it is the granule
-                // (a few particles in contact early on, or strays dry on a wall, are not).
-                const bool granuleDry = endWhenGranuleDry &&
-                                        rowGranule->liquidAtGranule < endLiquid &&
-                                        rowGranule->share >= 0.5;
-                stall.check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
-                            granuleDry);
-            } else {
-                stall.sample(fluid.time(), rowGranule->radiusOfGyration);
+            // A dry granule: none of the liquid within a cell of it, once it is the granule
+            // (a few particles in contact early on, or strays dry on a wall, are not).
+            const bool granuleDry = endWhenGranuleDry && rowGranule->liquidAtGranule < endLiquid &&
+                                    rowGranule->share >= 0.5;
+            for (DryingStall* check : {&stall, &dryCheck}) {
+                if (!check->enabled()) continue;
+                if (check->due(fluid.time()))
+                    check->check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
+                                 granuleDry);
+                else
+                    check->sample(fluid.time(), rowGranule->radiusOfGyration);
             }
         }
-        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stall.stalled();
+        const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stalled();
         const bool out = fluid.time() >= nextOut * (1 - 1e-9) || ended;
         check(); // every step: cheap beside the fluid step, and no NaN reaches a checkpoint
         if (hist || out) {
@@ -549,18 +589,20 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // How far the granule's size moved over the span: along the line fitted through the
     // window's history rows, with twice the fit's standard error below the shrinkage limit
     // (coupling/drying_stall.hpp); or between the span's ends.
+    // The check that ended the run (the stall window's, where both did).
+    const DryingStall& ender = stall.stalled() ? stall : dryCheck;
     auto movedText = [&] {
-        const double limit = stall.limits().shrinkage;
-        if (!(stall.fittedRows() > 0))
+        const double limit = ender.limits().shrinkage;
+        if (!(ender.fittedRows() > 0))
             return fmt::format("moved by {:.2g} of itself (below drying.stall_shrinkage = {:g})",
-                               stall.shrinkageFraction(), limit);
+                               ender.shrinkageFraction(), limit);
         return fmt::format("moved by {:.2g} of itself along a line fitted through its {:.0f} "
                            "history rows, with a standard error of {:.2g} (that change and "
                            "twice its error below drying.stall_shrinkage = {:g})",
-                           stall.shrinkageFraction(), stall.fittedRows(), stall.standardError(),
+                           ender.shrinkageFraction(), ender.fittedRows(), ender.standardError(),
                            limit);
     };
-    if (stall.dryGranule() && !dry()) {
+    if (ender.dryGranule() && !dry()) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
                    "{}, and less "
@@ -569,10 +611,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                    "cells along the box's walls{}; it lost {:.3g} of itself over that span. The "
                    "granule is measured as it stands; granula run {}/case.toml --restart --set "
                    "drying.end_when_granule_dry=false goes on.\n",
-                   stall.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * onWalls,
-                   onWalls >= 0.5 ? ", films where the drop met them" : "", stall.lossFraction(),
+                   ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * onWalls,
+                   onWalls >= 0.5 ? ", films where the drop met them" : "", ender.lossFraction(),
                    o.outputDir.string());
-    } else if (stall.stalled() && !dry())
+    } else if (ender.stalled() && !dry())
         fmt::print(
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
             "drop's) fell by {:.3g} of itself (below drying.stall_liquid_loss = {:g}) and "
@@ -583,14 +625,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             "it or in the particle network, does not dry. The granule is measured as it "
             "stands; granula run {}/case.toml --restart --set drying.stall_window=0 goes on to "
             "the end time.\n",
-            stall.span(), 100 * run.liquidLeft(), stall.lossFraction(), stall.limits().liquidLoss,
+            ender.span(), 100 * run.liquidLeft(), ender.lossFraction(), ender.limits().liquidLoss,
             movedText(), run.liquidLeft() > 0 ? 100 * run.liquidOnWalls() / run.liquidLeft() : 0.0,
             run.liquidLeft() > 0 ? 100 * atGranule / run.liquidLeft() : 0.0, o.outputDir.string());
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
-               dry()             ? "dry"
-               : stall.stalled() ? (stall.dryGranule() ? "stalled (the granule dry)" : "stalled")
-                                 : "end time reached",
+               dry()       ? "dry"
+               : stalled() ? (ender.dryGranule() ? "stalled (the granule dry)" : "stalled")
+                           : "end time reached",
                fluid.time(), fluid.steps(), dem.steps(), formatDuration(wall),
                o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
                          : std::string(),
@@ -612,10 +654,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const auto gm = writeGranuleReport(
         o.outputDir, dem.particles().position, dem.particles().radius,
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
-                 stall.enabled() ? std::optional<bool>(stall.stalled() && !dry()) : std::nullopt,
+                 stall.enabled() ? std::optional<bool>(stalled() && !dry()) : std::nullopt,
                  run.liquidOnWalls(), atGranule,
                  stall.enabled() && endWhenGranuleDry
-                     ? std::optional<bool>(stall.dryGranule() && !dry())
+                     ? std::optional<bool>(ender.dryGranule() && !dry())
                      : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});

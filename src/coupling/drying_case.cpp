@@ -17,6 +17,12 @@ void declareDryingKeys(Schema& s) {
               "granule holding half of the particles) and its size settled, though films on the "
               "walls still dry")
         .defaultsTo(true);
+    s.real("drying.dry_granule_window", "",
+           "with drying.end_when_granule_dry, the dry granule's size is also judged over "
+           "windows of this fraction of the d2-law drying time, shorter than the stall "
+           "window's (0: only at the stall window's ends; else at least 0.01)")
+        .range(0.0, 10.0)
+        .defaultsTo(0.05);
     // A stalled drying (coupling/drying_stall.hpp): compared over windows of simulated time.
     s.real("drying.stall_window", "",
            "the run ends as stalled when, over a window of this fraction of the d2-law drying "

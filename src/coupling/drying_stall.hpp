@@ -35,6 +35,11 @@ struct DryingStallLimits {
     double window = 0;       // s of simulated time; 0: never stalls
     double liquidLoss = 0.1; // stalled when less than this fraction of the liquid left goes ...
     double shrinkage = 1e-4; // ... and the granule's radius of gyration moves less than this
+    // (A liquid loss of 0: the liquid is not judged, and only a dry granule that has settled
+    // stalls: the check over short windows that ends a run whose granule has dried.)
+    // Settled only along a line fitted through at least kLeastRows rows: a short window's two
+    // ends alone are too little to go by.
+    bool fitOnly = false;
 };
 
 // The smallest fraction of its liquid a drop drying by the d²-law loses over a window of
@@ -85,9 +90,10 @@ class DryingStall {
                               : line  ? std::abs(line->change)
                                       : std::abs(granuleSize - refSize_) / refSize_;
         const double error = line ? line->standardError : 0.0;
-        const bool settled = judged && change + 2.0 * error < limits_.shrinkage;
-        const bool slow =
-            hasReference_ && refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
+        const bool settled =
+            judged && (line || !limits_.fitOnly) && change + 2.0 * error < limits_.shrinkage;
+        const bool slow = limits_.liquidLoss > 0 && hasReference_ &&
+                          refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
         stalled_ = settled && (slow || granuleDry);
         dryGranule_ = stalled_ && !slow;
         if (stalled_) {

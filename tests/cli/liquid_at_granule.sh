@@ -22,7 +22,8 @@ Atoms
 DATA
 sed -e 's|^\[insertion\]|[insertion]\npositions_file = "p.data"|' -e '/^solid_fraction/d' \
   -e '/^region/d' "$src/tests/cases/tiny_drop.toml" > "$out/gas.toml"
-"$granula" run "$out/gas.toml" -o "$out/g" --threads 1 --set simulation.end_time=3e-4 > "$out/log.txt"
+"$granula" run "$out/gas.toml" -o "$out/g" --threads 1 --set simulation.end_time=3e-4 \
+  --set drying.dry_granule_window=0 > "$out/log.txt"
 grep -q '"liquid_at_granule": 0,' "$out/g/granule.json" || { cat "$out/g/granule.json"; exit 1; }
 grep -q '"granule_particles": 3,' "$out/g/granule.json"
 python3 - "$out/g/history.csv" <<'PY'
@@ -68,16 +69,38 @@ sed -i '/"liquid_at_granule"/d' "$out/in/granule.json"
 if grep -q '"liquid_at_granule"' "$out/in/granule.json"; then echo "liquid_at_granule from nowhere"; exit 1; fi
 # With the stall check, a dry granule whose size has settled ends the run at a window's end
 # though the drop still loses more than the liquid limit (here 10^-6 of itself a window):
-# drying.end_when_granule_dry. Off, the run goes on to its end time, and the ended run restarted
-# with it off goes on from its checkpoint to the same rows.
+# drying.end_when_granule_dry. Judged at the stall window's ends alone (dry_granule_window = 0),
+# the gas granule ends at the second, 4e-4 s. By default it is also judged over windows of 0.05
+# of the drying time (half the stall window here), along a line through at least 10 history
+# rows: with a row every 1e-5 s it ends at 2e-4 s; with the tiny drop's row every 1e-4 s, a
+# short window has too few rows to judge by, and the stall window's ends decide (below, the
+# sweep's run).
 loose=(--set drying.stall_window=0.1 --set drying.stall_liquid_loss=1e-6 --set drying.stall_shrinkage=0.002)
-"$granula" run "$out/gas.toml" -o "$out/d" --threads 1 "${loose[@]}" > "$out/dlog.txt"
-grep -q "^the granule is dry and settled: over the last 0.0002 s its radius of gyration moved by .* of itself (below drying.stall_shrinkage = 0.002), and less than drying.end_liquid_fraction = 0.001 of the drop's liquid lies within a cell of it. 70.70 % of the drop's liquid is left, 0 % of that in the cells along the box's walls; it lost 0.164 of itself over that span." "$out/dlog.txt" ||
+"$granula" run "$out/gas.toml" -o "$out/d0" --threads 1 "${loose[@]}" --set drying.dry_granule_window=0 > "$out/d0log.txt"
+grep -q "^the granule is dry and settled: over the last 0.0002 s its radius of gyration moved by .* of itself (below drying.stall_shrinkage = 0.002), and less than drying.end_liquid_fraction = 0.001 of the drop's liquid lies within a cell of it. 70.70 % of the drop's liquid is left, 0 % of that in the cells along the box's walls; it lost 0.164 of itself over that span." "$out/d0log.txt" ||
+  { cat "$out/d0log.txt"; exit 1; }
+grep -q "^stalled (the granule dry) at t = 4.0000e-04 s" "$out/d0log.txt"
+fine=(--set output.history_interval=1e-5)
+"$granula" run "$out/gas.toml" -o "$out/d" --threads 1 "${loose[@]}" "${fine[@]}" > "$out/dlog.txt"
+grep -q "^the granule is dry and settled: over the last 0.0001 s its radius of gyration moved by .* of itself along a line fitted through its 11 history rows, with a standard error of .* (that change and twice its error below drying.stall_shrinkage = 0.002), and less than drying.end_liquid_fraction = 0.001 of the drop's liquid lies within a cell of it. 84.53 % of the drop's liquid is left, 0 % of that in the cells along the box's walls; it lost 0.0852 of itself over that span." "$out/dlog.txt" ||
   { cat "$out/dlog.txt"; exit 1; }
-grep -q "^stalled (the granule dry) at t = 4.0000e-04 s" "$out/dlog.txt"
+grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/dlog.txt"
 grep -q '"stalled": 1,' "$out/d/granule.json" && grep -q '"granule_dry": 1,' "$out/d/granule.json"
 grep -q '"dry": 0,' "$out/d/granule.json"
-"$granula" run "$out/gas.toml" -o "$out/doff" --threads 1 "${loose[@]}" \
+# The short windows' check is in the checkpoint: a run stopped at a window's end ends where the
+# run in one piece does, to the same rows; the ended run restarted ends at once.
+"$granula" run "$out/gas.toml" -o "$out/split" --threads 1 "${loose[@]}" "${fine[@]}" --set simulation.end_time=1e-4 > /dev/null
+"$granula" run "$out/split/case.toml" --restart --threads 1 --set simulation.end_time=3e-4 > "$out/splitlog.txt"
+grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/splitlog.txt" || { cat "$out/splitlog.txt"; exit 1; }
+cmp "$out/d/history.csv" "$out/split/history.csv"
+"$granula" run "$out/d/case.toml" --restart --threads 1 > "$out/againlog.txt"
+grep -q "^stalled (the granule dry) at t = 2.0000e-04 s: 40 fluid steps" "$out/againlog.txt" || { cat "$out/againlog.txt"; exit 1; }
+# Out of range: refused before the run, naming the key.
+if "$granula" run "$out/gas.toml" -o "$out/bad" --set drying.dry_granule_window=0.001 > "$out/bad.txt" 2>&1; then
+  echo "a window of 0.001 accepted"; exit 1
+fi
+grep -q "drying.dry_granule_window" "$out/bad.txt" || { cat "$out/bad.txt"; exit 1; }
+"$granula" run "$out/gas.toml" -o "$out/doff" --threads 1 "${loose[@]}" "${fine[@]}" \
   --set drying.end_when_granule_dry=false --set simulation.end_time=6e-4 > "$out/dofflog.txt"
 grep -q "^end time reached at t = 6.0000e-04 s" "$out/dofflog.txt" || { cat "$out/dofflog.txt"; exit 1; }
 grep -q '"stalled": 0,' "$out/doff/granule.json"
