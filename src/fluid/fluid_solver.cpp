@@ -320,7 +320,7 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
         const int shift = periodic_[c] ? 0 : 1;
         m[c] -= shift;
         const std::size_t N = S.size();
-        system_.resize(N);
+        system_.resizeForOverwrite(N); // every coefficient is written below
         rhs_.resize(N);
         x_.resize(N);
         const FaceComponent& w = work_.c[c];
@@ -568,7 +568,7 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
     if (opt_.momentumBudget) book(&MomentumBudget::surface, &EnergyBudget::surface, u_, rho_);
 
     const std::size_t N = grid_.cells();
-    system_.resize(N);
+    system_.resizeForOverwrite(N); // every coefficient is written below
     rhs_.resize(N);
     double betaMax = 0;
 #pragma omp parallel for collapse(2) schedule(static) reduction(max                                \

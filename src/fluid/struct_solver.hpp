@@ -21,6 +21,13 @@ struct StencilSystem {
         diag.assign(n, 0.0);
         for (auto& o : off) o.assign(n, 0.0);
     }
+    // n rows, the old coefficients left as they were: for an assembly that writes every one of
+    // them each step (the fluid step's, where zeroing 7 arrays four times a step was 0.8 % of
+    // a run).
+    void resizeForOverwrite(std::size_t n) {
+        diag.resize(n);
+        for (auto& o : off) o.resize(n);
+    }
 };
 
 struct SolveStats {
