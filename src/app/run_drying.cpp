@@ -231,17 +231,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             r.has("run.history_interval") ? r.value<double>("run.history_interval") : histEvery;
         if (rowsEvery != histEvery) nextHist = next(histEvery);
         if (r.has("run.wall_seconds")) wallBefore = r.value<double>("run.wall_seconds");
-        if (stall.enabled()) {
+        // Each check goes on from the state the checkpoint kept, or else from the history.
+        auto restoreCheck = [&](DryingStall& judge, const char* key, const char* limitsNote) {
             const double t = fluid.time();
-            const auto how = r.has("run.stall") ? stall.restore(r.read<double>("run.stall"))
-                                                : DryingStall::Restored::No;
+            const auto how =
+                r.has(key) ? judge.restore(r.read<double>(key)) : DryingStall::Restored::No;
             if (how == DryingStall::Restored::No) {
                 // An earlier version's checkpoint, the check off or another window: the last
                 // check a run from the start made by now took the first history row at or after
                 // its window's end. Where that row is not written yet, the check is still to
                 // come, against the window before.
-                const auto ends = stall.windowEndsUpTo(t);
-                const double w = stall.limits().window;
+                const auto ends = judge.windowEndsUpTo(t);
+                const double w = judge.limits().window;
                 const auto file = o.outputDir / "history.csv";
                 const bool pending = ends.size() > 1 && !historyRowIn(file, {"liquid_left"},
                                                                       ends.back(), t, rowsEvery);
@@ -252,36 +253,32 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                 // such column, or nan up to where a later version continued it): nothing to
                 // go by. The first window end after the restart takes the reference.
                 if (row && std::isfinite((*row)[1]) && std::isfinite((*row)[2]))
-                    stall.restoreFromHistory(pending ? ends.back() : ends.back() + w, (*row)[0],
+                    judge.restoreFromHistory(pending ? ends.back() : ends.back() + w, (*row)[0],
                                              (*row)[1], (*row)[2]);
                 else
-                    stall.restoreWithoutReference(ends.back() + w);
+                    judge.restoreWithoutReference(ends.back() + w);
             } else if (how == DryingStall::Restored::NewLimits) {
-                fmt::print("note: the stall limits changed: the drying is judged by them at the "
-                           "next check\n");
+                fmt::print("note: {}\n", limitsNote);
             }
             // A state without the window's fit (an earlier version's, or from the history):
             // the window's rows so far, from the history.
-            if (!stall.hasFit()) {
+            if (!judge.hasFit()) {
                 const auto rows =
                     historyColumnIn(o.outputDir / "history.csv", "granule_radius_of_gyration",
-                                    stall.referenceTime(), t, rowsEvery);
-                stall.restartFit(rows.time, rows.value);
+                                    judge.referenceTime(), t, rowsEvery);
+                judge.restartFit(rows.time, rows.value);
             }
+        };
+        if (stall.enabled()) {
+            restoreCheck(stall, "run.stall",
+                         "the stall limits changed: the drying is judged by them at the next "
+                         "check");
             if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
-        if (dryCheck.enabled()) {
-            const double t = fluid.time();
-            const auto how = r.has("run.dry_check")
-                                 ? dryCheck.restore(r.read<double>("run.dry_check"))
-                                 : DryingStall::Restored::No;
-            // Without its state (another window, or a checkpoint of a version without the
-            // check), the next window end takes the reference and the window after it is the
-            // first judged: the stall window's check still ends the run as it did.
-            if (how == DryingStall::Restored::No)
-                dryCheck.restoreWithoutReference(dryCheck.windowEndsUpTo(t).back() +
-                                                 dryCheck.limits().window);
-        }
+        if (dryCheck.enabled())
+            restoreCheck(dryCheck, "run.dry_check",
+                         "drying.stall_shrinkage changed: the dry granule is judged by it at the "
+                         "next short window's end");
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
         fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
@@ -545,13 +542,13 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             // (a few particles in contact early on, or strays dry on a wall, are not).
             const bool granuleDry = endWhenGranuleDry && rowGranule->liquidAtGranule < endLiquid &&
                                     rowGranule->share >= 0.5;
-            for (DryingStall* check : {&stall, &dryCheck}) {
-                if (!check->enabled()) continue;
-                if (check->due(fluid.time()))
-                    check->check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
+            for (DryingStall* judge : {&stall, &dryCheck}) {
+                if (!judge->enabled()) continue;
+                if (judge->due(fluid.time()))
+                    judge->check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
                                  granuleDry);
                 else
-                    check->sample(fluid.time(), rowGranule->radiusOfGyration);
+                    judge->sample(fluid.time(), rowGranule->radiusOfGyration);
             }
         }
         const bool ended = fluid.time() >= endTime * (1 - 1e-12) || dry() || stalled();

@@ -93,6 +93,19 @@ grep -q '"dry": 0,' "$out/d/granule.json"
 "$granula" run "$out/split/case.toml" --restart --threads 1 --set simulation.end_time=3e-4 > "$out/splitlog.txt"
 grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/splitlog.txt" || { cat "$out/splitlog.txt"; exit 1; }
 cmp "$out/d/history.csv" "$out/split/history.csv"
+# Stopped within a window (at a history row), the window's fit so far goes on from the
+# checkpoint; and a stretch run without the short windows (another window, so no state for
+# them) goes on from the history's rows: both end where the run in one piece does.
+"$granula" run "$out/gas.toml" -o "$out/mid" --threads 1 "${loose[@]}" "${fine[@]}" --set simulation.end_time=1.2e-4 > /dev/null
+"$granula" run "$out/mid/case.toml" --restart --threads 1 --set simulation.end_time=3e-4 > "$out/midlog.txt"
+grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/midlog.txt" || { cat "$out/midlog.txt"; exit 1; }
+cmp "$out/d/history.csv" "$out/mid/history.csv"
+"$granula" run "$out/gas.toml" -o "$out/none" --threads 1 "${loose[@]}" "${fine[@]}" --set simulation.end_time=1.2e-4 \
+  --set drying.dry_granule_window=0 > /dev/null
+"$granula" run "$out/none/case.toml" --restart --threads 1 --set simulation.end_time=3e-4 \
+  --set drying.dry_granule_window=0.05 > "$out/nonelog.txt"
+grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/nonelog.txt" || { cat "$out/nonelog.txt"; exit 1; }
+cmp "$out/d/history.csv" "$out/none/history.csv"
 "$granula" run "$out/d/case.toml" --restart --threads 1 > "$out/againlog.txt"
 grep -q "^stalled (the granule dry) at t = 2.0000e-04 s: 40 fluid steps" "$out/againlog.txt" || { cat "$out/againlog.txt"; exit 1; }
 # Out of range: refused before the run, naming the key.
