@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -148,6 +149,30 @@ TEST(Drying, DemRunsBesideOnlyASerialPressureSolveWithoutDrag) {
     EXPECT_TRUE(buildFromText(tinyDrop()).run->demBesidePressure());
     EXPECT_FALSE(buildFromText(withSolver(tinyDrop(), "aggregation")).run->demBesidePressure());
     EXPECT_FALSE(buildFromText(tinyDrop() + "\n[drag]\nenabled = true\n").run->demBesidePressure());
+}
+
+// Where the time went: the parts `granula run` prints are disjoint. The coupling forces of the
+// sub-steps lie inside the DEM's time, the reaction's spread once a step outside it, so that
+// the DEM's own share (dem - coupling) is never negative and the parts add up to no more than
+// the wall time. (The reaction's spread was once summed with the sub-steps' forces and taken
+// from the DEM's time.) With drag and without, the DEM after the fluid step and beside it.
+TEST(Drying, TheTimeSplitsIntoDisjointParts) {
+    for (const std::string& text : {tinyDrop(), tinyDrop() + "\n[drag]\nenabled = true\n"}) {
+        DryingSetup setup = buildFromText(text);
+        DryingRun& run = *setup.run;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int n = 0; n < 40; ++n) run.step(1e9);
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const auto& tm = run.timing();
+        EXPECT_EQ(tm.steps, 40);
+        EXPECT_GT(tm.coupling, 0.0);
+        EXPECT_GT(tm.reaction, 0.0);
+        EXPECT_LE(tm.coupling, tm.dem);
+        EXPECT_LE(tm.fluid + tm.dem + tm.reaction + tm.transfer + tm.evaporation,
+                  wall * (1 + 1e-9));
+        EXPECT_LE(tm.viscousSolves + tm.pressureSolve, tm.fluid + tm.dem);
+    }
 }
 
 // The particles' reaction reaches the fluid one step late, on a step of another length: it must

@@ -635,13 +635,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                          : std::string(),
                double(dem.steps() - demStepsBefore) * double(n) / session);
     const auto& tm = run.timing();
-    // The coupling runs inside the DEM sub-steps: the DEM's own share is the difference.
+    // The coupling forces run inside the DEM sub-steps (the DEM's own share is the difference),
+    // their reaction's spread after them.
     fmt::print("where the time went{}: fluid {:.1f} s, DEM {:.1f} s, coupling forces and their "
                "reaction {:.1f} s, surface update {:.1f} s, evaporation {:.1f} s, the rest "
                "(output, checks) {:.1f} s\n",
-               o.restart ? " since the restart" : "", tm.fluid, tm.dem - tm.coupling, tm.coupling,
-               tm.transfer, tm.evaporation,
-               session - tm.fluid - tm.dem - tm.transfer - tm.evaporation);
+               o.restart ? " since the restart" : "", tm.fluid, tm.dem - tm.coupling,
+               tm.coupling + tm.reaction, tm.transfer, tm.evaporation,
+               session - tm.fluid - tm.dem - tm.reaction - tm.transfer - tm.evaporation);
     if (tm.steps > 0)
         fmt::print("  in the fluid: viscous solves {:.1f} s ({:.1f} iterations per step, three "
                    "components), pressure solve {:.1f} s ({:.1f} iterations per step){}\n",

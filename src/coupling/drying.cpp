@@ -190,7 +190,7 @@ DryingStepReport DryingRun::step(double maxDt) {
         particleMomentum_.coupling += lastCouplingImpulse_ - couplingForce_ * r.dt;
         spreadDrag(fluid_->grid(), x, dragSum_, dragVelocitySum_, K, b, liquid);
     }
-    timing_.coupling += seconds(t0);
+    timing_.reaction += seconds(t0);
     return r;
 }
 

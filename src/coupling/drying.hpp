@@ -109,7 +109,9 @@ class DryingRun {
     void restoreParticleMomentum(const ParticleMomentum& m) { particleMomentum_ = m; }
     // Wall seconds spent so far in each part of the step (the coupling is inside the DEM).
     struct Timing {
-        double evaporation = 0, fluid = 0, dem = 0, coupling = 0, transfer = 0;
+        // coupling: the forces at every DEM sub-step, inside `dem`; reaction: their mean spread
+        // onto the grid (and the drag's) once per fluid step, after the sub-steps.
+        double evaporation = 0, fluid = 0, dem = 0, coupling = 0, reaction = 0, transfer = 0;
         double viscousSolves = 0, pressureSolve = 0; // inside `fluid`
         long long steps = 0, viscousIterations = 0, pressureIterations = 0;
     };
