@@ -102,15 +102,19 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // Stalled drying is judged over windows of the d²-law's drying time (none without it).
     DryingStallLimits stallLimits;
     double dryingTime = 0; // the d²-law's, the windows' unit
+    // A window, in drying times: 0 (off), or from 0.01 (shorter judges nothing) to 10.
+    auto readWindow = [&](const char* key, const char* judged, const char* zeroMeans) {
+        const double w = c.real(key);
+        if (w > 0 && w < 0.01)
+            c.fail(key, fmt::format("{:g} is too short a window to judge {} by: allowed 0 ({}) "
+                                    "or 0.01 to 10 drying times",
+                                    w, judged, zeroMeans));
+        return w;
+    };
     {
         const EvaporationParams e = readEvaporation(c);
         const double speedup = c.real("evaporation.speedup");
-        const double w = c.real("drying.stall_window");
-        if (w > 0 && w < 0.01)
-            c.fail("drying.stall_window",
-                   fmt::format("{:g} is too short a window to judge a drying by: allowed 0 (no "
-                               "check) or 0.01 to 10 drying times",
-                               w));
+        const double w = readWindow("drying.stall_window", "a drying", "no check");
         stallLimits.liquidLoss = c.real("drying.stall_liquid_loss");
         stallLimits.shrinkage = c.real("drying.stall_shrinkage");
         if (c.boolean("evaporation.enabled") && e.d2Slope() < 0 && w > 0) {
@@ -130,16 +134,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // A dry granule is judged over shorter windows as well. With no liquid on it only the
     // flow still moves it, and the films a drop left on the walls, flat as they are, dry
     // slowly or not at all (MODEL.md eq. 12): the base case's granule had dried at 0.37 s,
-    // its size settled by 0.40 s, and the stall window's end at 0.62 s waited for 2 % of the
+    // its size settled by 0.41 s, and the stall window's end at 0.62 s waited for 2 % of the
     // liquid on a wall. The liquid is not judged there (a loss of 0), only the granule.
     DryingStallLimits dryLimits;
     {
-        const double w = c.real("drying.dry_granule_window");
-        if (w > 0 && w < 0.01)
-            c.fail("drying.dry_granule_window",
-                   fmt::format("{:g} is too short a window to judge a granule by: allowed 0 (only "
-                               "at the stall window's ends) or 0.01 to 10 drying times",
-                               w));
+        const double w =
+            readWindow("drying.dry_granule_window", "a granule", "only at the stall window's ends");
         if (stall.enabled() && endWhenGranuleDry && w > 0) {
             dryLimits.window = w * dryingTime;
             dryLimits.liquidLoss = 0;
