@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 using namespace granula;
@@ -88,6 +89,23 @@ TEST(CaseFile, MissingRequiredKeyNamesKeyAndRange) {
     EXPECT_EQ(key, "particles.poisson_ratio");
     EXPECT_NE(e.find("missing required key 'particles.poisson_ratio'"), std::string::npos) << e;
     EXPECT_NE(e.find("(-1, 0.5)"), std::string::npos) << e;
+}
+
+// A check's window: 0 switches it off, else it must lie in its range (drying.stall_window).
+TEST(CaseFile, ARangeOrZeroAllowsZeroAndNamesBoth) {
+    KeySpec k;
+    k.path = "drying.stall_window";
+    k.range(0.01, 10.0).orZero("no check");
+    EXPECT_TRUE(k.inRange(0.0));
+    EXPECT_TRUE(k.inRange(0.01));
+    EXPECT_TRUE(k.inRange(10.0));
+    EXPECT_FALSE(k.inRange(0.005));
+    EXPECT_FALSE(k.inRange(-0.0 - 1e-9));
+    EXPECT_FALSE(k.inRange(std::nan("")));
+    EXPECT_EQ(k.rangeText(), "0 (no check) or [0.01, 10]");
+    KeySpec plain;
+    plain.range(0.01, 10.0);
+    EXPECT_FALSE(plain.inRange(0.0));
 }
 
 TEST(CaseFile, WrongTypeNamesKey) {

@@ -102,19 +102,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // Stalled drying is judged over windows of the d²-law's drying time (none without it).
     DryingStallLimits stallLimits;
     double dryingTime = 0; // the d²-law's, the windows' unit
-    // A window, in drying times: 0 (off), or from 0.01 (shorter judges nothing) to 10.
-    auto readWindow = [&](const char* key, const char* judged, const char* zeroMeans) {
-        const double w = c.real(key);
-        if (w > 0 && w < 0.01)
-            c.fail(key, fmt::format("{:g} is too short a window to judge {} by: allowed 0 ({}) "
-                                    "or 0.01 to 10 drying times",
-                                    w, judged, zeroMeans));
-        return w;
-    };
     {
         const EvaporationParams e = readEvaporation(c);
         const double speedup = c.real("evaporation.speedup");
-        const double w = readWindow("drying.stall_window", "a drying", "no check");
+        const double w = c.real("drying.stall_window"); // 0, or 0.01 to 10 (the schema)
         stallLimits.liquidLoss = c.real("drying.stall_liquid_loss");
         stallLimits.shrinkage = c.real("drying.stall_shrinkage");
         if (c.boolean("evaporation.enabled") && e.d2Slope() < 0 && w > 0) {
@@ -138,8 +129,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // liquid on a wall. The liquid is not judged there (a loss of 0), only the granule.
     DryingStallLimits dryLimits;
     {
-        const double w =
-            readWindow("drying.dry_granule_window", "a granule", "only at the stall window's ends");
+        const double w = c.real("drying.dry_granule_window"); // 0, or 0.01 to 10
         if (stall.enabled() && endWhenGranuleDry && w > 0) {
             dryLimits.window = w * dryingTime;
             dryLimits.liquidLoss = 0;

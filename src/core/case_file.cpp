@@ -12,6 +12,11 @@ namespace granula {
 
 // ---- KeySpec --------------------------------------------------------------------------------
 
+KeySpec& KeySpec::orZero(std::string meaning) {
+    zeroMeans = std::move(meaning);
+    return *this;
+}
+
 KeySpec& KeySpec::range(double lo_, double hi_, bool loOpen_, bool hiOpen_) {
     lo = lo_;
     hi = hi_;
@@ -49,6 +54,7 @@ std::string KeySpec::rangeText() const {
     if (type == KeyType::Text) return "a string";
     std::string r = fmt::format("{}{}, {}{}", loOpen || std::isinf(lo) ? "(" : "[", numText(lo),
                                 numText(hi), hiOpen || std::isinf(hi) ? ")" : "]");
+    if (!zeroMeans.empty()) r = "0 (" + zeroMeans + ") or " + r;
     if (type == KeyType::Vector) r = "3 numbers, each in " + r;
     if (type == KeyType::Integer) r = "an integer in " + r;
     if (!unit.empty()) r += " " + unit;
@@ -57,6 +63,7 @@ std::string KeySpec::rangeText() const {
 
 bool KeySpec::inRange(double v) const {
     if (std::isnan(v)) return false;
+    if (!zeroMeans.empty() && v == 0) return true;
     if (loOpen ? !(v > lo) : !(v >= lo)) return false;
     if (hiOpen ? !(v < hi) : !(v <= hi)) return false;
     return true;

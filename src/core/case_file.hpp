@@ -34,6 +34,7 @@ struct KeySpec {
     double hi = std::numeric_limits<double>::infinity();
     bool loOpen = false, hiOpen = false;
     std::vector<std::string> choices; // allowed values of a Text key (empty: any)
+    std::string zeroMeans;            // non-empty: 0 is allowed besides the range, and means this
 
     // Chainable set-up, so a module's key table reads like a parameter table.
     KeySpec& range(double lo_, double hi_, bool loOpen_ = false, bool hiOpen_ = false);
@@ -42,6 +43,8 @@ struct KeySpec {
     KeySpec& defaultsTo(CaseValue v);
     KeySpec& optional(); // may be absent, no default: the module derives or skips it
     KeySpec& oneOf(std::vector<std::string> c);
+    // 0 allowed as well as the range (a check's window: 0 switches it off).
+    KeySpec& orZero(std::string meaning);
 
     std::string rangeText() const;
     bool inRange(double v) const;

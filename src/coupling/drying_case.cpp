@@ -20,16 +20,19 @@ void declareDryingKeys(Schema& s) {
     s.real("drying.dry_granule_window", "",
            "with drying.end_when_granule_dry, the dry granule's size is also judged over "
            "windows of this fraction of the d2-law drying time, shorter than the stall "
-           "window's (0: only at the stall window's ends; else at least 0.01)")
-        .range(0.0, 10.0)
+           "window's (0: only at the stall window's ends; a shorter window judges nothing)")
+        .range(0.01, 10.0)
+        .orZero("only at the stall window's ends")
         .defaultsTo(0.05);
     // A stalled drying (coupling/drying_stall.hpp): compared over windows of simulated time.
     s.real("drying.stall_window", "",
            "the run ends as stalled when, over a window of this fraction of the d2-law drying "
            "time, the liquid left fell by less than drying.stall_liquid_loss of itself and the "
            "granule's radius of gyration (its largest contact cluster's) moved by less than "
-           "drying.stall_shrinkage of itself (0: run on to the end time; else at least 0.01)")
-        .range(0.0, 10.0)
+           "drying.stall_shrinkage of itself (0: run on to the end time; a window shorter "
+           "than 0.01 judges nothing)")
+        .range(0.01, 10.0)
+        .orZero("no check")
         .defaultsTo(0.2);
     s.real("drying.stall_liquid_loss", "",
            "a window that dries less than this fraction of the liquid left may be stalled "

@@ -163,7 +163,7 @@ grep -q "(1 of them stalled: its drying stopped with liquid left, and its granul
 # Out of range: named, with the range.
 if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_window=0.001 2>&1); then
   echo "stall_window = 0.001 accepted"; exit 1; fi
-grep -q "drying.stall_window.*allowed 0 (no check) or 0.01 to 10" <<<"$msg" || { echo "message: $msg"; exit 1; }
+grep -qF "drying.stall_window = 0.001 is out of range: allowed 0 (no check) or [0.01, 10]" <<<"$msg" || { echo "message: $msg"; exit 1; }
 if msg=$("$granula" run "$c" -o "$out/bad" --set drying.stall_liquid_loss=0 2>&1); then
   echo "stall_liquid_loss = 0 accepted"; exit 1; fi
 grep -q "drying.stall_liquid_loss" <<<"$msg" || { echo "message: $msg"; exit 1; }
