@@ -171,7 +171,9 @@ TEST(Drying, TheTimeSplitsIntoDisjointParts) {
         EXPECT_LE(tm.coupling, tm.dem);
         EXPECT_LE(tm.fluid + tm.dem + tm.reaction + tm.transfer + tm.evaporation,
                   wall * (1 + 1e-9));
-        EXPECT_LE(tm.viscousSolves + tm.pressureSolve, tm.fluid + tm.dem);
+        // The solves lie inside the fluid step's wall time, which beside the DEM is the fluid's
+        // share plus the sub-steps' (their surface update included).
+        EXPECT_LE(tm.viscousSolves + tm.pressureSolve, tm.fluid + tm.dem + tm.transfer);
     }
 }
 
