@@ -152,10 +152,11 @@ TEST(Drying, DemRunsBesideOnlyASerialPressureSolveWithoutDrag) {
 }
 
 // Where the time went: the parts `granula run` prints are disjoint. The coupling forces of the
-// sub-steps lie inside the DEM's time, the reaction's spread once a step outside it, so that
-// the DEM's own share (dem - coupling) is never negative and the parts add up to no more than
-// the wall time. (The reaction's spread was once summed with the sub-steps' forces and taken
-// from the DEM's time.) With drag and without, the DEM after the fluid step and beside it.
+// sub-steps lie inside the DEM's time, the reaction's spread once a step outside it and timed
+// on its own, so that the DEM's own share (dem - coupling) is never negative and the parts add
+// up to no more than the wall time. (The reaction's spread was once summed with the sub-steps'
+// forces and taken from the DEM's time; these bounds alone would not show that, the reaction's
+// own timer does.) With drag and without.
 TEST(Drying, TheTimeSplitsIntoDisjointParts) {
     for (const std::string& text : {tinyDrop(), tinyDrop() + "\n[drag]\nenabled = true\n"}) {
         DryingSetup setup = buildFromText(text);

@@ -94,10 +94,10 @@ DryingStepReport DryingRun::step(double maxDt) {
         const double fallback = v > 0 ? 2.0 / rEq : 0.0;
         const Grid& g = fluid_->grid();
         if (rEq < 2.0 * g.dx) {
-            const std::vector<double> kappa(g.cells(), fallback);
-            const std::vector<std::uint8_t> has(g.cells(), 1);
-            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), kappa, has, evap_, r.dt,
-                                             0.0, evapWork_);
+            sphereKappa_.assign(g.cells(), fallback); // kept: no allocation per step
+            sphereHas_.assign(g.cells(), 1);
+            r.evaporation = applyEvaporation(g, fluid_->alphaMutable(), sphereKappa_, sphereHas_,
+                                             evap_, r.dt, 0.0, evapWork_);
         } else {
             r.evaporation =
                 applyEvaporation(g, fluid_->alphaMutable(), fluid_->curvature(),

@@ -31,7 +31,9 @@
 #include "fluid/fluid_solver.hpp"
 #include "particles/dem.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace granula {
 
@@ -148,6 +150,9 @@ class DryingRun {
     bool evaporation_;
     EvaporationParams evap_;
     EvaporationWorkspace evapWork_;
+    // The equivalent sphere's curvature in every cell, for the last few cells of liquid (step()).
+    std::vector<double> sphereKappa_;
+    std::vector<std::uint8_t> sphereHas_;
     double demDt_;
     bool reactionToLiquid_;
     bool demBesidePressure_ = true;

@@ -23,7 +23,7 @@ struct StencilSystem {
     }
     // n rows, the old coefficients left as they were: for an assembly that writes every one of
     // them each step (the fluid step's, where zeroing 7 arrays four times a step was 0.8 % of
-    // a run).
+    // the base-case window's profile).
     void resizeForOverwrite(std::size_t n) {
         diag.resize(n);
         for (auto& o : off) o.resize(n);
