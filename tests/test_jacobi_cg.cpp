@@ -1,9 +1,10 @@
-// The viscous solver's CG (fluid/jacobi_cg) against a manufactured solution: b = A x_true by a
-// plain matrix-vector product written here, for periodic and walled axes, one-cell and
-// two-cell axes (the boundary branches of its rows), and a grid above the threading threshold
-// on every available thread.
+// The viscous solvers' CGs (fluid/jacobi_cg, fluid/red_black_cg) against a manufactured
+// solution: b = A x_true by a plain matrix-vector product written here, for periodic and walled
+// axes, one-cell and two-cell axes (the boundary branches of its rows), and a grid above the
+// threading threshold on every available thread.
 #include "fluid/face_field.hpp"
 #include "fluid/jacobi_cg.hpp"
+#include "fluid/red_black_cg.hpp"
 #include "stencil_product.hpp"
 
 #include <gtest/gtest.h>
@@ -63,14 +64,30 @@ Problem makeProblem(int n0, int n1, int n2, std::array<bool, 3> periodic, unsign
     return p;
 }
 
-double solveError(const Problem& p) {
-    JacobiCg cg(p.n[0], p.n[1], p.n[2], p.periodic);
+template <class Cg> double solveError(const Problem& p) {
+    Cg cg(p.n[0], p.n[1], p.n[2], p.periodic);
     std::vector<double> x(p.b.size(), 0.0);
     const SolveStats st = cg.solve(p.A, p.b, x, 1e-12, 2000);
     EXPECT_LT(st.relativeResidual, 1e-12);
     double err = 0;
     for (std::size_t c = 0; c < x.size(); ++c) err = std::max(err, std::abs(x[c] - p.xTrue[c]));
     return err;
+}
+double solveError(const Problem& p) {
+    return solveError<JacobiCg>(p);
+}
+
+double norm(const std::vector<double>& v) {
+    double s = 0;
+    for (double a : v) s += a * a;
+    return std::sqrt(s);
+}
+
+// ||b − A x|| / ||b||, by the plain product.
+double trueResidual(const Problem& p, const std::vector<double>& x) {
+    std::vector<double> r = stencilProduct(p.A, p.n, x);
+    for (std::size_t c = 0; c < r.size(); ++c) r[c] = p.b[c] - r[c];
+    return norm(r) / norm(p.b);
 }
 
 } // namespace
@@ -98,4 +115,84 @@ TEST(JacobiCg, ThreadedSolveAboveTheThresholdMatchesOneThread) {
     const double serial = solveError(p);
     omp_set_num_threads(threads);
     EXPECT_LT(serial, 1e-9);
+}
+
+TEST(RedBlackCg, SolvesAManufacturedSystemOnWalledAndEvenPeriodicAxes) {
+    // Odd lengths on walled axes (rows of alternating lengths), even ones where periodic.
+    const struct {
+        int n[3];
+        std::array<bool, 3> periodic;
+    } grids[] = {{{7, 5, 4}, {false, false, false}},
+                 {{8, 5, 4}, {true, false, true}},
+                 {{6, 4, 8}, {true, true, true}},
+                 {{5, 6, 3}, {false, true, false}}};
+    for (const auto& g : grids) {
+        ASSERT_TRUE(RedBlackCg::applies(g.n, g.periodic));
+        EXPECT_LT(solveError<RedBlackCg>(makeProblem(g.n[0], g.n[1], g.n[2], g.periodic, 3)), 1e-9)
+            << g.n[0] << g.n[1] << g.n[2];
+    }
+}
+
+TEST(RedBlackCg, OneAndTwoCellAxesTakeTheBoundaryBranches) {
+    EXPECT_LT(solveError<RedBlackCg>(makeProblem(1, 6, 5, {false, true, false}, 4)), 1e-9);
+    EXPECT_LT(solveError<RedBlackCg>(makeProblem(2, 6, 5, {true, false, false}, 5)), 1e-9);
+    EXPECT_LT(solveError<RedBlackCg>(makeProblem(2, 3, 4, {false, false, true}, 6)), 1e-9);
+    EXPECT_LT(solveError<RedBlackCg>(makeProblem(3, 1, 1, {false, false, false}, 8)), 1e-9);
+}
+
+TEST(RedBlackCg, AnOddPeriodicAxisHasNoColouring) {
+    const int n[3] = {7, 6, 4};
+    EXPECT_FALSE(RedBlackCg::applies(n, {true, false, false}));
+    EXPECT_TRUE(RedBlackCg::applies(n, {false, true, true}));
+}
+
+// The reason for it: the Schur complement's condition number is the scaled system's over
+// (1 + ρ)², so CG needs about half the iterations to the same residual of the whole system,
+// and the residual it reports is the true one (the red rows are solved exactly).
+TEST(RedBlackCg, HalvesJacobiCgsIterationsToTheSameTrueResidual) {
+    const Problem p = makeProblem(16, 12, 10, {false, true, false}, 9);
+    const double tol = 1e-8;
+    std::vector<double> xJ(p.b.size(), 0.0), xR(p.b.size(), 0.0);
+    JacobiCg jacobi(16, 12, 10, p.periodic);
+    RedBlackCg redBlack(16, 12, 10, p.periodic);
+    const SolveStats j = jacobi.solve(p.A, p.b, xJ, tol, 2000);
+    const SolveStats r = redBlack.solve(p.A, p.b, xR, tol, 2000);
+    EXPECT_GT(j.iterations, 40);
+    EXPECT_LT(r.iterations, 0.6 * j.iterations) << r.iterations << " against " << j.iterations;
+    EXPECT_LE(r.relativeResidual, tol);
+    EXPECT_NEAR(trueResidual(p, xR), r.relativeResidual, 0.05 * tol);
+    EXPECT_LE(trueResidual(p, xJ), 1.05 * tol);
+}
+
+TEST(RedBlackCg, StartsFromTheGuessAndStopsAtOnceOnTheSolution) {
+    const Problem p = makeProblem(9, 6, 5, {false, false, false}, 10);
+    RedBlackCg cg(9, 6, 5, p.periodic);
+    std::vector<double> x = p.xTrue;
+    const SolveStats st = cg.solve(p.A, p.b, x, 1e-10, 2000);
+    EXPECT_EQ(st.iterations, 0);
+    for (std::size_t c = 0; c < x.size(); ++c) EXPECT_NEAR(x[c], p.xTrue[c], 1e-12);
+    std::vector<double> zero(p.b.size(), 0.0), x0(p.b.size(), 1.0);
+    cg.solve(p.A, zero, x0, 1e-10); // b = 0 from x = 1: the red cells too go to 0
+    for (double v : x0) EXPECT_NEAR(v, 0.0, 1e-12);
+}
+
+TEST(RedBlackCg, ThreadedSolveGivesTheSameBitsAsOneThread) {
+    const Problem p = makeProblem(24, 20, 20, {true, false, false}, 7);
+    ASSERT_GT(p.b.size(), kParallelCells);
+    auto solve = [&] {
+        RedBlackCg cg(24, 20, 20, p.periodic);
+        std::vector<double> x(p.b.size(), 0.0);
+        cg.solve(p.A, p.b, x, 1e-12, 2000);
+        return x;
+    };
+    const std::vector<double> threaded = solve();
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const std::vector<double> serial = solve();
+    omp_set_num_threads(threads);
+    double err = 0;
+    for (std::size_t c = 0; c < serial.size(); ++c)
+        err = std::max(err, std::abs(serial[c] - p.xTrue[c]));
+    EXPECT_LT(err, 1e-9);
+    EXPECT_EQ(threaded, serial);
 }

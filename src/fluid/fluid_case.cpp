@@ -71,6 +71,11 @@ void declareFluidKeys(Schema& s) {
     s.real("solver.viscous_tolerance", "", "relative residual of the implicit viscous solves")
         .range(1e-16, 1e-2)
         .defaultsTo(1e-6);
+    s.text("solver.viscous_solver",
+           "red_black (CG on the black cells' Schur complement, about half the iterations) or "
+           "jacobi (diagonally preconditioned CG on all cells); docs/BENCHMARKS.md")
+        .oneOf({"red_black", "jacobi"})
+        .defaultsTo(std::string("red_black"));
     s.boolean("solver.advect_momentum", "include u.grad(u)").defaultsTo(true);
     s.boolean("solver.conservative_momentum",
               "advect rho u with the VoF's mass fluxes (conserves momentum across the interface; "
@@ -149,6 +154,8 @@ FluidOptions readFluidOptions(const Case& c) {
                            ? PressureSolver::Aggregation
                            : PressureSolver::Pfmg;
     o.viscousTolerance = c.real("solver.viscous_tolerance");
+    o.viscousSolver = c.text("solver.viscous_solver") == "jacobi" ? ViscousSolver::Jacobi
+                                                                  : ViscousSolver::RedBlack;
     o.conserveSurfaceMomentum = c.boolean("solver.conserve_surface_momentum");
     o.conservativeMomentum = c.boolean("solver.conservative_momentum");
     o.advectMomentum = c.boolean("solver.advect_momentum");

@@ -62,7 +62,10 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidProperties& props,
         for (int c = 0; c < 3; ++c) {
             int m[3] = {n[0], n[1], n[2]};
             if (!periodic_[c]) m[c] -= 1;
-            viscousSolver_[c] = std::make_unique<JacobiCg>(m[0], m[1], m[2], periodic_);
+            if (opt_.viscousSolver == ViscousSolver::RedBlack && RedBlackCg::applies(m, periodic_))
+                redBlack_[c] = std::make_unique<RedBlackCg>(m[0], m[1], m[2], periodic_);
+            else
+                viscousSolver_[c] = std::make_unique<JacobiCg>(m[0], m[1], m[2], periodic_);
         }
     interfaceChanged();
 }
@@ -165,7 +168,7 @@ StepReport FluidSolver::step(double dt, const std::function<void()>& besidePress
         book(&MomentumBudget::advection, &EnergyBudget::advection, work_, rho_);
     }
     auto t0 = std::chrono::steady_clock::now();
-    if (opt_.coupledViscosity && viscousSolver_[0])
+    if (opt_.coupledViscosity && hasViscosity())
         coupledImplicitViscosity(dt, r);
     else
         implicitViscosity(dt, r);
@@ -307,7 +310,7 @@ double FluidSolver::conservativeAdvection(int c, int i, int j, int k) const {
 
 void FluidSolver::implicitViscosity(double dt, StepReport& r) {
     const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
-    if (!viscousSolver_[0]) {
+    if (!hasViscosity()) {
         for (int c = 0; c < 3; ++c) u_.c[c].data = work_.c[c].data;
         u_.fillGhosts(opt_.boundaries);
         return;
@@ -315,11 +318,10 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
     work_.fillGhosts(opt_.boundaries);
     const double dx2 = grid_.dx * grid_.dx;
     for (int c = 0; c < 3; ++c) {
-        JacobiCg& S = *viscousSolver_[c];
         int m[3] = {n[0], n[1], n[2]};
         const int shift = periodic_[c] ? 0 : 1;
         m[c] -= shift;
-        const std::size_t N = S.size();
+        const std::size_t N = std::size_t(m[0]) * m[1] * m[2];
         system_.resizeForOverwrite(N); // every coefficient is written below
         rhs_.resize(N);
         x_.resize(N);
@@ -374,7 +376,9 @@ void FluidSolver::implicitViscosity(double dt, StepReport& r) {
                     rhs_[row] = rho * dx2 / dt * w(i, j, k);
                     x_[row] = w(i, j, k);
                 }
-        const SolveStats st = S.solve(system_, rhs_, x_, opt_.viscousTolerance);
+        const SolveStats st =
+            redBlack_[c] ? redBlack_[c]->solve(system_, rhs_, x_, opt_.viscousTolerance)
+                         : viscousSolver_[c]->solve(system_, rhs_, x_, opt_.viscousTolerance);
         r.viscousIterations += st.iterations;
         FaceComponent& uc = u_.c[c];
 #pragma omp parallel for collapse(2) schedule(static) if (N > kParallelCells)

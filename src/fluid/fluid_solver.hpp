@@ -30,6 +30,7 @@
 #include "fluid/jacobi_cg.hpp"
 #include "fluid/multigrid_cg.hpp"
 #include "fluid/plic.hpp"
+#include "fluid/red_black_cg.hpp"
 #include "fluid/struct_solver.hpp"
 #include "fluid/vof_advection.hpp"
 
@@ -51,6 +52,10 @@ struct FluidProperties {
 };
 
 enum class PressureSolver { Pfmg, Aggregation };
+// The viscous solves: CG on the black cells' Schur complement (RedBlackCg), or diagonally
+// preconditioned CG on the whole system (JacobiCg, also where an odd periodic axis leaves
+// no red-black colouring).
+enum class ViscousSolver { RedBlack, Jacobi };
 
 struct FluidOptions {
     BoxBoundaries boundaries{BoundaryKind::NoSlip, BoundaryKind::NoSlip, BoundaryKind::NoSlip,
@@ -62,6 +67,7 @@ struct FluidOptions {
     // PFMG-CG (serial); the case key solver.pressure_solver. docs/BENCHMARKS.md.
     PressureSolver pressureSolver = PressureSolver::Aggregation;
     double viscousTolerance = 1e-6;
+    ViscousSolver viscousSolver = ViscousSolver::RedBlack; // solver.viscous_solver
     // Remove the net force of the discrete surface tension (see project()).
     bool conserveSurfaceMomentum = true;
     bool advectMomentum = true;
@@ -298,7 +304,9 @@ class FluidSolver {
     VofAdvection vof_;
     std::unique_ptr<StructSolver> pfmg_; // one of the two pressure solvers
     std::unique_ptr<MultigridCg> aggregation_;
-    std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_;
+    std::array<std::unique_ptr<JacobiCg>, 3> viscousSolver_; // per component, one of the two
+    std::array<std::unique_ptr<RedBlackCg>, 3> redBlack_;
+    bool hasViscosity() const { return viscousSolver_[0] || redBlack_[0]; }
     StencilSystem system_;
     std::vector<double> rhs_, x_;
     double time_ = 0;
