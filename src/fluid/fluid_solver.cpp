@@ -547,16 +547,31 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
     // deformed by the particles' reaction forces would propel itself through the gas (cm/s in
     // the quick drying case). Their sum is removed, spread over the interface faces in
     // proportion to |Δα|, so that surface tension conserves momentum. On a symmetric drop
-    // the sum is round-off and nothing changes. (Serial sums: the same on any thread count.)
+    // the sum is round-off and nothing changes. (Sums plane by plane, then in plane order: the
+    // same on any thread count.)
     double netPerWeight[3] = {0, 0, 0};
     if (opt_.conserveSurfaceMomentum && sigma != 0.0)
         for (int c = 0; c < 3; ++c) {
+            const FaceComponent& uc = u_.c[c];
+            const int lo = periodic_[c] ? 0 : 1;
+            int b0[3] = {0, 0, 0}, e0[3] = {uc.n[0], uc.n[1], uc.n[2]};
+            b0[c] = lo, e0[c] = uc.n[c] - 1; // the active faces, as forFaces takes them
+            planeSums_.assign(2 * std::size_t(e0[2]), 0.0);
+            const bool big = std::size_t(uc.n[0]) * uc.n[1] * uc.n[2] > kParallelCells;
+#pragma omp parallel for schedule(static) if (big)
+            for (int k = b0[2]; k < e0[2]; ++k) {
+                double sumF = 0, sumW = 0;
+                for (int j = b0[1]; j < e0[1]; ++j)
+                    for (int i = b0[0]; i < e0[0]; ++i) {
+                        double w;
+                        sumF += surfaceForce(c, i, j, k, w);
+                        sumW += w;
+                    }
+                planeSums_[2 * k] = sumF, planeSums_[2 * k + 1] = sumW;
+            }
             double sumF = 0, sumW = 0;
-            forFaces<false>(u_.c[c], c, periodic_[c], [&](int i, int j, int k) {
-                double w;
-                sumF += surfaceForce(c, i, j, k, w);
-                sumW += w;
-            });
+            for (int k = b0[2]; k < e0[2]; ++k)
+                sumF += planeSums_[2 * k], sumW += planeSums_[2 * k + 1];
             netPerWeight[c] = sumW > 0 ? sumF / sumW : 0.0;
         }
     for (int c = 0; c < 3; ++c) {
@@ -698,8 +713,13 @@ void FluidSolver::cellVelocityOf(const FaceVelocity& v, std::vector<Vec3>& out) 
 }
 
 double FluidSolver::liquidVolume() const {
+    // Vector lanes rather than one chain of additions (a fixed order: the same on any thread
+    // count); it runs on one thread while the others wait.
     double s = 0;
-    for (double a : alpha_) s += a;
+    const double* a = alpha_.data();
+    const std::size_t n = alpha_.size();
+#pragma omp simd reduction(+ : s)
+    for (std::size_t c = 0; c < n; ++c) s += a[c];
     return s * grid_.cellVolume();
 }
 

@@ -309,6 +309,7 @@ class FluidSolver {
     bool hasViscosity() const { return viscousSolver_[0] || redBlack_[0]; }
     StencilSystem system_;
     std::vector<double> rhs_, x_;
+    std::vector<double> planeSums_; // the surface force's sums, per plane
     double time_ = 0;
     long steps_ = 0;
     MomentumBudget budget_;

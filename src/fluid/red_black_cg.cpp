@@ -76,13 +76,16 @@ void RedBlackCg::scale(const StencilSystem& A, int k) {
 // at h + o and h + o − 1 of the other colour's same row, and its ±y, ±z neighbours at h of
 // theirs (those rows start at the same i). The first and last cell of a row test their ±x
 // sides; a missing row is read as zeros (its couplings are zero too).
-void RedBlackCg::couple(const Colour& to, const Colour& from, const double* v, double* out,
-                        int k) const {
+void RedBlackCg::couple(const Colour& to, const Colour& from, const double* v, double* out, int k,
+                        const double* w, double beta) const {
     const int n0 = n_[0], n1 = n_[1], n2 = n_[2];
     const double* zero = zeroRow_.data();
     const bool hasB = k > 0 || periodic_[2], hasT = k + 1 < n2 || periodic_[2];
     const int km = k > 0 ? k - 1 : n2 - 1, kp = k + 1 < n2 ? k + 1 : 0;
     const std::uint32_t* fromRow = from.rowStart.data();
+    // Without w, βw reads the zero row with β = 0 (one kernel for both).
+    const bool combined = w != nullptr;
+    if (!combined) beta = 0;
     for (int j = 0; j < n1; ++j) {
         const std::size_t row = j + std::size_t(n1) * k;
         const std::uint32_t s = to.rowStart[row], len = to.rowStart[row + 1] - s;
@@ -90,35 +93,49 @@ void RedBlackCg::couple(const Colour& to, const Colour& from, const double* v, d
         const int o = to.offset(j, k);
         const bool hasS = j > 0 || periodic_[1], hasN = j + 1 < n1 || periodic_[1];
         const int jm = j > 0 ? j - 1 : n1 - 1, jp = j + 1 < n1 ? j + 1 : 0;
-        const double* vx = v + fromRow[row];
-        const std::uint32_t lenX = fromRow[row + 1] - fromRow[row];
-        const double* vS = hasS ? v + fromRow[jm + std::size_t(n1) * k] : zero;
-        const double* vN = hasN ? v + fromRow[jp + std::size_t(n1) * k] : zero;
-        const double* vB = hasB ? v + fromRow[j + std::size_t(n1) * km] : zero;
-        const double* vT = hasT ? v + fromRow[j + std::size_t(n1) * kp] : zero;
+        const std::uint32_t rX = fromRow[row], lenX = fromRow[row + 1] - rX;
+        const std::uint32_t rS = fromRow[jm + std::size_t(n1) * k],
+                            rN = fromRow[jp + std::size_t(n1) * k],
+                            rB = fromRow[j + std::size_t(n1) * km],
+                            rT = fromRow[j + std::size_t(n1) * kp];
+        auto at = [&](const double* base, bool has, std::uint32_t start) {
+            return has && base != nullptr ? base + start : zero;
+        };
+        const double *vx = v + rX, *vS = at(v, hasS, rS), *vN = at(v, hasN, rN),
+                     *vB = at(v, hasB, rB), *vT = at(v, hasT, rT);
+        const double *wx = combined ? w + rX : zero, *wS = at(w, hasS, rS), *wN = at(w, hasN, rN),
+                     *wB = at(w, hasB, rB), *wT = at(w, hasT, rT);
         const double *c0 = to.c[0].data() + s, *c1 = to.c[1].data() + s, *c2 = to.c[2].data() + s,
                      *c3 = to.c[3].data() + s, *c4 = to.c[4].data() + s, *c5 = to.c[5].data() + s;
         double* y = out + s;
+        // The ±x reads of a row's ends: a wall (zero coupling) or the periodic wrap.
         auto cellAt = [&](std::uint32_t h) {
             const int i = o + 2 * int(h);
-            double w = 0, e = 0;
-            if (i > 0)
-                w = vx[h + o - 1];
-            else if (periodic_[0] && lenX > 0)
-                w = vx[lenX - 1];
-            if (i + 1 < n0)
-                e = vx[h + o];
-            else if (periodic_[0] && lenX > 0)
-                e = vx[0];
-            y[h] = c0[h] * w + c1[h] * e + c2[h] * vS[h] + c3[h] * vN[h] + c4[h] * vB[h] +
-                   c5[h] * vT[h];
+            double west = 0, east = 0;
+            const std::uint32_t none = ~0u;
+            const std::uint32_t wi = i > 0 ? h + o - 1 : periodic_[0] && lenX > 0 ? lenX - 1 : none;
+            const std::uint32_t ei = i + 1 < n0 ? h + o : periodic_[0] && lenX > 0 ? 0 : none;
+            if (wi != none) west = vx[wi] + (combined ? beta * wx[wi] : 0.0);
+            if (ei != none) east = vx[ei] + (combined ? beta * wx[ei] : 0.0);
+            y[h] = c0[h] * west + c1[h] * east + c2[h] * (vS[h] + beta * wS[h]) +
+                   c3[h] * (vN[h] + beta * wN[h]) + c4[h] * (vB[h] + beta * wB[h]) +
+                   c5[h] * (vT[h] + beta * wT[h]);
         };
         cellAt(0);
         if (len == 1) continue;
+        if (combined) {
 #pragma omp simd
-        for (std::uint32_t h = 1; h < len - 1; ++h)
-            y[h] = c0[h] * vx[h + o - 1] + c1[h] * vx[h + o] + c2[h] * vS[h] + c3[h] * vN[h] +
-                   c4[h] * vB[h] + c5[h] * vT[h];
+            for (std::uint32_t h = 1; h < len - 1; ++h)
+                y[h] = c0[h] * (vx[h + o - 1] + beta * wx[h + o - 1]) +
+                       c1[h] * (vx[h + o] + beta * wx[h + o]) + c2[h] * (vS[h] + beta * wS[h]) +
+                       c3[h] * (vN[h] + beta * wN[h]) + c4[h] * (vB[h] + beta * wB[h]) +
+                       c5[h] * (vT[h] + beta * wT[h]);
+        } else {
+#pragma omp simd
+            for (std::uint32_t h = 1; h < len - 1; ++h)
+                y[h] = c0[h] * vx[h + o - 1] + c1[h] * vx[h + o] + c2[h] * vS[h] + c3[h] * vN[h] +
+                       c4[h] * vB[h] + c5[h] * vT[h];
+        }
         cellAt(len - 1);
     }
 }
@@ -187,17 +204,24 @@ SolveStats RedBlackCg::solve(const StencilSystem& A, const std::vector<double>& 
         const double target = tol * tol * total(3);
         double rz = total(1), rr = total(2);
         int iterations = 0;
+        // Each iteration forms the direction p = r + βp where it is read: the red pass reads
+        // r + βp of the black cells beside it, and the black pass, after the barrier, stores
+        // its own cells' p. (The first iteration has β = 0 and p = r.)
+        double beta = 0;
         while (rr > target && iterations < maxIterations) {
 #pragma omp for schedule(static)
-            for (int k = 0; k < nz; ++k) couple(red_, black_, p_.data(), t_.data(), k);
+            for (int k = 0; k < nz; ++k)
+                couple(red_, black_, r_.data(), t_.data(), k, p_.data(), beta);
 #pragma omp for schedule(static)
             for (int k = 0; k < nz; ++k) {
                 couple(black_, red_, t_.data(), q_.data(), k);
                 double pq = 0;
                 const std::uint32_t h0 = black_.planeStart[k], h1 = black_.planeStart[k + 1];
                 double *qk = q_.data(), *pk = p_.data();
+                const double* rk = r_.data();
 #pragma omp simd reduction(+ : pq)
                 for (std::uint32_t h = h0; h < h1; ++h) {
+                    pk[h] = rk[h] + beta * pk[h];
                     qk[h] = pk[h] - qk[h];
                     pq += pk[h] * qk[h];
                 }
@@ -224,16 +248,8 @@ SolveStats RedBlackCg::solve(const StencilSystem& A, const std::vector<double>& 
             }
             const double rzNew = total(1);
             rr = total(2);
-            const double beta = rzNew / rz;
+            beta = rzNew / rz;
             rz = rzNew;
-#pragma omp for schedule(static)
-            for (int k = 0; k < nz; ++k) {
-                const std::uint32_t h0 = black_.planeStart[k], h1 = black_.planeStart[k + 1];
-                double* pk = p_.data();
-                const double* rk = r_.data();
-#pragma omp simd
-                for (std::uint32_t h = h0; h < h1; ++h) pk[h] = rk[h] + beta * pk[h];
-            }
             ++iterations;
         }
         // The red cells from the black ones: x̂_r = b̂_r + C_rb y.

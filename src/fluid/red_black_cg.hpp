@@ -50,7 +50,9 @@ class RedBlackCg {
     };
     void scale(const StencilSystem& A, int k); // both colours' couplings of plane k
     // out[h] = Σ_f c_f[h] v[neighbour_f(h)] over plane k of `to` (the other colour's v).
-    void couple(const Colour& to, const Colour& from, const double* v, double* out, int k) const;
+    // With w: of v + βw instead of v (CG's next direction, formed where it is read).
+    void couple(const Colour& to, const Colour& from, const double* v, double* out, int k,
+                const double* w = nullptr, double beta = 0) const;
     int n_[3];
     std::array<bool, 3> periodic_;
     Colour red_, black_;
