@@ -66,7 +66,7 @@ void RedBlackCg::scale(const StencilSystem& A, int k) {
                 C.c[2 * a][h] = down;
                 C.c[2 * a + 1][h] = up;
             }
-            C.sqrtD[h] = std::sqrt(A.diag[c]);
+            C.sqrtD[h] = A.diag[c] * isd[c]; // √d = d/√d: no second square root
         }
     }
 }
@@ -138,6 +138,22 @@ void RedBlackCg::couple(const Colour& to, const Colour& from, const double* v, d
         }
         cellAt(len - 1);
     }
+}
+
+// p = r + βp and q = p − q (q held C_br C_rb p) over h0..h1; returns p·q. (A size_t count
+// from 0: with the 32-bit index running from h0, GCC left the loop scalar.)
+static double directionAndProduct(const double* r, double* p, double* q, double beta,
+                                  std::uint32_t h0, std::uint32_t h1) {
+    double pq = 0;
+    const std::size_t n = h1 - h0;
+    r += h0, p += h0, q += h0;
+#pragma omp simd reduction(+ : pq)
+    for (std::size_t h = 0; h < n; ++h) {
+        const double ph = r[h] + beta * p[h], qh = ph - q[h];
+        p[h] = ph, q[h] = qh;
+        pq += ph * qh;
+    }
+    return pq;
 }
 
 // One parallel region; every loop splits the planes the same way (static schedule over nz).
@@ -215,17 +231,8 @@ SolveStats RedBlackCg::solve(const StencilSystem& A, const std::vector<double>& 
 #pragma omp for schedule(static)
             for (int k = 0; k < nz; ++k) {
                 couple(black_, red_, t_.data(), q_.data(), k);
-                double pq = 0;
-                const std::uint32_t h0 = black_.planeStart[k], h1 = black_.planeStart[k + 1];
-                double *qk = q_.data(), *pk = p_.data();
-                const double* rk = r_.data();
-#pragma omp simd reduction(+ : pq)
-                for (std::uint32_t h = h0; h < h1; ++h) {
-                    pk[h] = rk[h] + beta * pk[h];
-                    qk[h] = pk[h] - qk[h];
-                    pq += pk[h] * qk[h];
-                }
-                sums[4 * k] = pq;
+                sums[4 * k] = directionAndProduct(r_.data(), p_.data(), q_.data(), beta,
+                                                  black_.planeStart[k], black_.planeStart[k + 1]);
             }
             const double pq = total(0);
             if (pq <= 0) break;
@@ -233,11 +240,13 @@ SolveStats RedBlackCg::solve(const StencilSystem& A, const std::vector<double>& 
 #pragma omp for schedule(static)
             for (int k = 0; k < nz; ++k) {
                 double rzK = 0, rrK = 0;
-                const std::uint32_t h0 = black_.planeStart[k], h1 = black_.planeStart[k + 1];
-                double *yk = y_.data(), *rk = r_.data();
-                const double *pk = p_.data(), *qk = q_.data(), *sd = black_.sqrtD.data();
+                const std::uint32_t h0 = black_.planeStart[k];
+                const std::size_t count = black_.planeStart[k + 1] - h0;
+                double *yk = y_.data() + h0, *rk = r_.data() + h0;
+                const double *pk = p_.data() + h0, *qk = q_.data() + h0,
+                             *sd = black_.sqrtD.data() + h0;
 #pragma omp simd reduction(+ : rzK, rrK)
-                for (std::uint32_t h = h0; h < h1; ++h) {
+                for (std::size_t h = 0; h < count; ++h) {
                     yk[h] += a * pk[h];
                     rk[h] -= a * qk[h];
                     rzK += rk[h] * rk[h];
