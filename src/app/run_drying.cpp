@@ -422,6 +422,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     std::vector<double> goodAlpha = fluid.alpha();
     double goodTime = fluid.time();
     std::function<void(const std::string&)> blowUp;
+    double speedAfterCheck = -1; // maxSpeed() after the last step, where check() ran
     auto check = [&]() {
         std::string what;
         const auto& p = dem.particles();
@@ -432,6 +433,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             what = describeOverlapBlowUp(dem.diagnostics().maxOverlapOverRadius,
                                          largestOverlap(p, dem.walls()), p, dem.walls());
         const double umax = fluid.maxSpeed();
+        speedAfterCheck = umax;
         if (what.empty() && (!std::isfinite(umax) || umax * last.dt / g.dx > 1.0))
             what = fmt::format("fluid speed {:.3g} m/s (CFL {:.3g}) {}", umax,
                                umax * last.dt / g.dx, describeFastestFace(fluid));
@@ -497,7 +499,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     while (fluid.time() < endTime * (1 - 1e-12) && !dry() && !stalled()) {
         const double toEvent = std::min({nextOut, nextHist, endTime}) - fluid.time();
         // Outputs land on their times; a step is never cut below a tenth of its stable size.
-        const double stable = fluid.stableTimeStep(); // a pass over the grid: once
+        // The fastest face is the one check() found after the last step (nothing moves the
+        // fluid in between); the first step finds its own. A pass over the grid, once a step.
+        const double umax = speedAfterCheck >= 0 ? speedAfterCheck : fluid.maxSpeed();
+        const double stable = fluid.timeStepLimits(umax).stable(); // handed to the step too
         const double maxDt = std::max(toEvent, 0.1 * stable);
         const double tNext = fluid.time() + std::min(maxDt, stable);
         // The step that may end the run records too (its last row and snapshot): near the end
@@ -516,7 +521,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         // recordNextForces applies to the next force evaluation: the first sub-step. Diagnostics
         // of a step are those of its first sub-step, close enough for a history.
         try {
-            last = run.step(maxDt);
+            last = run.step(maxDt, stable);
         } catch (const SimulationError&) {
             throw;
         } catch (const std::runtime_error& e) { // e.g. non-finite positions in the neighbour list

@@ -75,9 +75,12 @@ void DryingRun::couplingForces(Particles& p) {
 }
 
 DryingStepReport DryingRun::step(double maxDt) {
+    return step(maxDt, fluid_->stableTimeStep());
+}
+
+DryingStepReport DryingRun::step(double maxDt, double stableDt) {
     DryingStepReport r;
     // 1. time step
-    const double stableDt = fluid_->stableTimeStep();
     r.dt = std::min(stableDt, maxDt);
     r.substeps = std::max(1, int(std::ceil(r.dt / demDt_ * (1 - 1e-12))));
     auto t0 = std::chrono::steady_clock::now();

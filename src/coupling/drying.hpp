@@ -51,6 +51,9 @@ class DryingRun {
               double demTimeStep, bool reactionToLiquid = true);
 
     DryingStepReport step(double maxDt);
+    // The same with the fluid's stable step given, computed by the caller from this very state
+    // (fluid().stableTimeStep(): a pass over every face and cell, not needed twice).
+    DryingStepReport step(double maxDt, double stableDt);
 
     FluidSolver& fluid() { return *fluid_; }
     const FluidSolver& fluid() const { return *fluid_; }

@@ -101,10 +101,9 @@ double FluidSolver::faceDensity(int c, int i, int j, int k) const {
     return faceDensity(cell(i, j, k), cell(i - e[0], j - e[1], k - e[2]));
 }
 
-TimeStepLimits FluidSolver::timeStepLimits() const {
+TimeStepLimits FluidSolver::timeStepLimits(double umax) const {
     TimeStepLimits l;
     const double inf = std::numeric_limits<double>::infinity();
-    const double umax = maxSpeed();
     // The volume force (the particles' reaction) is explicit: the velocity it adds within
     // the step counts against the CFL number too, (u + a Δt) Δt ≤ C Δx, with a the largest
     // acceleration |f|/ρ of a cell. Without a force this is C Δx/u. With a duration τ the

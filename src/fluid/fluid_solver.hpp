@@ -149,7 +149,9 @@ class FluidSolver {
     // Whether the pressure solve keeps to one thread (PFMG) and so leaves the others free
     // for work beside it; the aggregation solver uses them all.
     bool serialPressureSolve() const { return !aggregation_; }
-    TimeStepLimits timeStepLimits() const;
+    TimeStepLimits timeStepLimits() const { return timeStepLimits(maxSpeed()); }
+    // The same with the fastest face's speed given (maxSpeed() of this very state).
+    TimeStepLimits timeStepLimits(double umax) const;
     double stableTimeStep() const { return timeStepLimits().stable(); }
 
     // Read access (cell-centred, x-fastest on grid()).
