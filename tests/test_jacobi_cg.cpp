@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 using namespace granula;
 
@@ -144,6 +145,7 @@ TEST(RedBlackCg, AnOddPeriodicAxisHasNoColouring) {
     const int n[3] = {7, 6, 4};
     EXPECT_FALSE(RedBlackCg::applies(n, {true, false, false}));
     EXPECT_TRUE(RedBlackCg::applies(n, {false, true, true}));
+    EXPECT_THROW(RedBlackCg(7, 6, 4, {true, false, false}), std::invalid_argument);
 }
 
 // The reason for it: the Schur complement's condition number is the scaled system's over

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace granula {
 
@@ -17,6 +18,9 @@ bool RedBlackCg::applies(const int n[3], std::array<bool, 3> periodic) {
 
 RedBlackCg::RedBlackCg(int n0, int n1, int n2, std::array<bool, 3> periodic)
     : n_{n0, n1, n2}, periodic_(periodic) {
+    if (!applies(n_, periodic_))
+        throw std::invalid_argument("RedBlackCg: a periodic axis of odd length has no red-black "
+                                    "colouring (use JacobiCg there)");
     red_.colour = 0, black_.colour = 1;
     for (Colour* col : {&red_, &black_}) {
         Colour& C = *col;
