@@ -29,7 +29,8 @@ std::string tinyDrop() {
     return ss.str();
 }
 
-// The tiny drop's case text with another pressure solver (its file names PFMG).
+// The tiny drop's case text with one of its named settings (key = "from") changed to "to";
+// withSolver: another pressure solver (its file names PFMG).
 std::string withSetting(std::string text, const std::string& key, const std::string& from,
                         const std::string& to) {
     const std::string line = key + " = \"" + from + "\"";

@@ -181,16 +181,23 @@ StepReport FluidSolver::step(double dt, const std::function<void()>& besidePress
 }
 
 // Loops over the active faces of component c (those not on a wall).
+// The index range [b, e) of those faces on each axis.
+struct FaceRange {
+    int b[3], e[3];
+};
+static FaceRange activeFaces(const FaceComponent& f, int c, bool periodic) {
+    FaceRange r{{0, 0, 0}, {f.n[0], f.n[1], f.n[2]}};
+    r.b[c] = periodic ? 0 : 1, r.e[c] = f.n[c] - 1; // face n-1 (last) is a wall or a copy
+    return r;
+}
 template <bool Parallel = true, class F>
 static void forFaces(const FaceComponent& f, int c, bool periodic, F&& fn) {
-    const int lo = periodic ? 0 : 1, hi = f.n[c] - 1; // face n-1 (last) is a wall or a copy
-    int b0[3] = {0, 0, 0}, e0[3] = {f.n[0], f.n[1], f.n[2]};
-    b0[c] = lo, e0[c] = hi;
+    const FaceRange r = activeFaces(f, c, periodic);
     const bool big = Parallel && std::size_t(f.n[0]) * f.n[1] * f.n[2] > kParallelCells;
 #pragma omp parallel for collapse(2) schedule(static) if (big)
-    for (int k = b0[2]; k < e0[2]; ++k)
-        for (int j = b0[1]; j < e0[1]; ++j)
-            for (int i = b0[0]; i < e0[0]; ++i) fn(i, j, k);
+    for (int k = r.b[2]; k < r.e[2]; ++k)
+        for (int j = r.b[1]; j < r.e[1]; ++j)
+            for (int i = r.b[0]; i < r.e[0]; ++i) fn(i, j, k);
 }
 
 void FluidSolver::momentumPredictor(double dt) {
@@ -552,16 +559,14 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
     if (opt_.conserveSurfaceMomentum && sigma != 0.0)
         for (int c = 0; c < 3; ++c) {
             const FaceComponent& uc = u_.c[c];
-            const int lo = periodic_[c] ? 0 : 1;
-            int b0[3] = {0, 0, 0}, e0[3] = {uc.n[0], uc.n[1], uc.n[2]};
-            b0[c] = lo, e0[c] = uc.n[c] - 1; // the active faces, as forFaces takes them
-            planeSums_.assign(2 * std::size_t(e0[2]), 0.0);
+            const FaceRange f = activeFaces(uc, c, periodic_[c]);
+            planeSums_.assign(2 * std::size_t(f.e[2]), 0.0);
             const bool big = std::size_t(uc.n[0]) * uc.n[1] * uc.n[2] > kParallelCells;
 #pragma omp parallel for schedule(static) if (big)
-            for (int k = b0[2]; k < e0[2]; ++k) {
+            for (int k = f.b[2]; k < f.e[2]; ++k) {
                 double sumF = 0, sumW = 0;
-                for (int j = b0[1]; j < e0[1]; ++j)
-                    for (int i = b0[0]; i < e0[0]; ++i) {
+                for (int j = f.b[1]; j < f.e[1]; ++j)
+                    for (int i = f.b[0]; i < f.e[0]; ++i) {
                         double w;
                         sumF += surfaceForce(c, i, j, k, w);
                         sumW += w;
@@ -569,7 +574,7 @@ std::exception_ptr FluidSolver::project(double dt, StepReport& r,
                 planeSums_[2 * k] = sumF, planeSums_[2 * k + 1] = sumW;
             }
             double sumF = 0, sumW = 0;
-            for (int k = b0[2]; k < e0[2]; ++k)
+            for (int k = f.b[2]; k < f.e[2]; ++k)
                 sumF += planeSums_[2 * k], sumW += planeSums_[2 * k + 1];
             netPerWeight[c] = sumW > 0 ? sumF / sumW : 0.0;
         }

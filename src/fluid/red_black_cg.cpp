@@ -205,15 +205,15 @@ SolveStats RedBlackCg::solve(const StencilSystem& A, const std::vector<double>& 
         // t = C_rb y (the start's red part would be b̂_r + t).
 #pragma omp for schedule(static)
         for (int k = 0; k < nz; ++k) couple(red_, black_, y_.data(), t_.data(), k);
-            // r = b̂_b + C_br b̂_r − S y, S y = y − C_br t; p = r.
+            // r = b̂_b + C_br b̂_r − S y with S y = y − C_br t, so r = b̂_b − y + C_br (t + b̂_r)
+            // (one pass, in couple()'s v + βw form); p = r.
 #pragma omp for schedule(static)
         for (int k = 0; k < nz; ++k) {
-            couple(black_, red_, t_.data(), q_.data(), k);    // C_br t
-            couple(black_, red_, bRed_.data(), p_.data(), k); // C_br b̂_r
+            couple(black_, red_, t_.data(), q_.data(), k, bRed_.data(), 1.0);
             double rz = 0, rr = 0;
             for (std::uint32_t h = black_.planeStart[k]; h < black_.planeStart[k + 1]; ++h) {
                 const double bh = b[black_.full[h]] * isd_[black_.full[h]];
-                r_[h] = bh + p_[h] - (y_[h] - q_[h]);
+                r_[h] = bh - y_[h] + q_[h];
                 p_[h] = r_[h];
                 rz += r_[h] * r_[h];
                 const double sr = black_.sqrtD[h] * r_[h];
