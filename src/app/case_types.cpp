@@ -1,5 +1,9 @@
 #include "app/case_types.hpp"
 
+#include "coupling/drying_case.hpp"
+#include "fluid/fluid_case.hpp"
+#include "particles/dem_case.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -8,13 +12,13 @@ namespace granula {
 const std::vector<CaseType>& caseTypes() {
     static const std::vector<CaseType> types = {
         {"dem", "particles only: the DEM engine with walls and body forces", declareDemCase,
-         runDemCase, infoDemCase},
+         runDemCase, infoDemCase, [](const Case& c) { checkDemCase(c); }},
         {"capillary", "one particle at a fixed liquid surface: capillary force, drag",
-         declareCapillaryCase, runCapillaryCase, infoCapillaryCase},
+         declareCapillaryCase, runCapillaryCase, infoCapillaryCase, checkCapillaryCase},
         {"fluid", "two-phase flow: a drop in a box (VoF, surface tension, evaporation)",
-         declareFluidCase, runFluidCase, infoFluidCase},
+         declareFluidCase, runFluidCase, infoFluidCase, checkFluidCase},
         {"drying", "a drop of suspension drying into a granule (fluid + DEM + capillary coupling)",
-         declareDryingCase, runDryingCase, infoDryingCase, dryingWork},
+         declareDryingCase, runDryingCase, infoDryingCase, checkDryingCase, dryingWork},
     };
     return types;
 }
@@ -62,7 +66,9 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
     }
     declareCommonKeys(schema);
     ct->declare(schema);
-    return {ct, loadCase(file, schema, overrides)};
+    Case c = loadCase(file, schema, overrides);
+    if (ct->check) ct->check(c);
+    return {ct, std::move(c)};
 }
 
 std::optional<std::pair<Vec3, Vec3>> boxOf(const Case& c) {

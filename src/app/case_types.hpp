@@ -24,6 +24,10 @@ struct CaseType {
     void (*declare)(Schema&);
     int (*run)(const Case&, const RunOptions&);
     void (*info)(const Case&);
+    // The checks across keys that the schema cannot make (a drop inside the box, a stable time
+    // step, ...), without building the run: readCaseFile makes them, so `info`, `run` and a
+    // study's check before its runs all refuse such a case. Null: none.
+    void (*check)(const Case&) = nullptr;
     // The run's work in relative units (a study weighs its runs' progress by it); null: 1.
     double (*work)(const Case&) = nullptr;
 };
@@ -44,6 +48,7 @@ void infoDemCase(const Case& c);
 void declareCapillaryCase(Schema& s);
 int runCapillaryCase(const Case& c, const RunOptions& o);
 void infoCapillaryCase(const Case& c);
+void checkCapillaryCase(const Case& c);
 void declareFluidCase(Schema& s);
 int runFluidCase(const Case& c, const RunOptions& o);
 void infoFluidCase(const Case& c);

@@ -78,18 +78,25 @@ struct FieldSurface {
     std::shared_ptr<std::vector<double>> alpha;
 };
 
-FieldSurface fieldFromShape(const Case& c, const Surface& shape) {
+// The grid of a field mode's α.
+Grid fieldGrid(const Case& c) {
     for (const char* k : {"grid.spacing", "grid.min", "grid.max"})
         if (!c.has(k)) c.fail(k, "needed when surface.mode is a field mode");
-    FieldSurface f;
-    f.grid.dx = c.real("grid.spacing");
-    f.grid.origin = c.vector("grid.min");
-    const Vec3 ext = c.vector("grid.max") - f.grid.origin;
+    Grid g;
+    g.dx = c.real("grid.spacing");
+    g.origin = c.vector("grid.min");
+    const Vec3 ext = c.vector("grid.max") - g.origin;
     if (!(ext.x > 0 && ext.y > 0 && ext.z > 0)) c.fail("grid.max", "must lie above grid.min");
-    f.grid.nx = std::max(2, int(std::ceil(ext.x / f.grid.dx)));
-    f.grid.ny = std::max(2, int(std::ceil(ext.y / f.grid.dx)));
-    f.grid.nz = std::max(2, int(std::ceil(ext.z / f.grid.dx)));
-    if (f.grid.cells() > 50000000) c.fail("grid.spacing", "gives more than 5e7 cells");
+    g.nx = std::max(2, int(std::ceil(ext.x / g.dx)));
+    g.ny = std::max(2, int(std::ceil(ext.y / g.dx)));
+    g.nz = std::max(2, int(std::ceil(ext.z / g.dx)));
+    if (g.cells() > 50000000) c.fail("grid.spacing", "gives more than 5e7 cells");
+    return g;
+}
+
+FieldSurface fieldFromShape(const Case& c, const Surface& shape) {
+    FieldSurface f;
+    f.grid = fieldGrid(c);
     f.alpha = std::make_shared<std::vector<double>>(f.grid.cells());
     for (int k = 0; k < f.grid.nz; ++k)
         for (int j = 0; j < f.grid.ny; ++j)
@@ -100,6 +107,12 @@ FieldSurface fieldFromShape(const Case& c, const Surface& shape) {
 }
 
 } // namespace
+
+void checkCapillaryCase(const Case& c) {
+    timeStep(c);
+    readAnalyticSurface(c);
+    if (readSurfaceMode(c) != SurfaceMode::Analytic) fieldGrid(c);
+}
 
 void infoCapillaryCase(const Case& c) {
     const CouplingParams p = readCouplingParams(c);

@@ -49,6 +49,9 @@ void infoDryingCase(const Case& c) {
     const double tDry = sphere.radius * sphere.radius / (-e.d2Slope() * speedup);
     fmt::print("  particles                {}  (solid fraction {:.4f} of the drop)\n", n,
                double(n) * std::pow(r / sphere.radius, 3));
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    fmt::print("  particle mass            {:.4e} kg each, {:.4e} kg in all\n", mass,
+               mass * double(n));
     fmt::print("  Rayleigh time            {:.4e} s\n", tR);
     fmt::print("  DEM time step            {:.4e} s  ({:.3f} Rayleigh times)\n", dt, dt / tR);
     if (c.boolean("evaporation.enabled") && e.d2Slope() < 0)

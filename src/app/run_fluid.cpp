@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace granula {
 
@@ -70,6 +71,18 @@ int runFluidCase(const Case& c, const RunOptions& o) {
     HistoryCsv history(o.outputDir / "history.csv",
                        {"time", "liquid_volume", "kinetic_energy", "max_speed", "interface_area",
                         "dt", "pressure_iterations", "evaporated_volume"});
+    // The momentum budget (output.momentum_budget): the fluid's terms of a drying run's budget,
+    // summed from the start, one row per history row.
+    std::optional<HistoryCsv> budget;
+    static constexpr const char* kTerms[] = {"fluid", "outside", "interface", "advection",
+                                             "force", "viscous", "surface",   "pressure"};
+    if (s.options().momentumBudget) {
+        std::vector<std::string> cols = {"time"};
+        for (const char* term : kTerms)
+            for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(term) + axis);
+        budget.emplace(o.outputDir / "momentum_budget.csv", cols);
+    }
+    const Vec3 momentumAtStart = s.momentum();
     PvdSeries pvd(o.outputDir / "fluid.pvd");
     int snapshot = 0;
     auto writeFields = [&](const std::filesystem::path& file) {
@@ -107,6 +120,14 @@ int runFluidCase(const Case& c, const RunOptions& o) {
     auto record = [&]() {
         history.row({s.time(), s.liquidVolume(), s.kineticEnergy(), s.maxSpeed(), s.interfaceArea(),
                      lastDt, double(last.pressureIterations), evaporated});
+        if (budget) {
+            const MomentumBudget& b = s.momentumBudget();
+            std::vector<double> row = {s.time()};
+            for (const Vec3& v : {s.momentum() - momentumAtStart, b.outside, b.interface,
+                                  b.advection, b.force, b.viscous, b.surface, b.pressure})
+                row.insert(row.end(), {v.x, v.y, v.z});
+            budget->row(row);
+        }
     };
     record();
     snap();

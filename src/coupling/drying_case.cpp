@@ -68,14 +68,22 @@ InsertionSphere dropSphere(const Case& c) {
             0.5 * c.real("drop.diameter"), "drop.diameter"};
 }
 
-DryingSetup buildDrying(const Case& c) {
-    DryingSetup b;
-    b.fluid = buildFluid(c);
-    if (b.fluid.dropRadius <= 0) c.fail("drop.diameter", "a drying case needs a drop");
-    const SurfaceMode mode = readSurfaceMode(c);
-    if (mode == SurfaceMode::Analytic)
+void checkDryingCase(const Case& c) {
+    checkFluidCase(c);
+    if (!(c.real("drop.diameter") > 0)) c.fail("drop.diameter", "a drying case needs a drop");
+    if (readSurfaceMode(c) == SurfaceMode::Analytic)
         c.fail("surface.mode", "a drying case takes the surface from the liquid field: allowed "
                                "\"alpha_gradient\" or \"plic\"");
+    checkDemCase(c, dropSphere(c));
+    const FluidProperties props = readFluidProperties(c);
+    readCouplingParams(c, &props);
+}
+
+DryingSetup buildDrying(const Case& c) {
+    checkDryingCase(c);
+    DryingSetup b;
+    b.fluid = buildFluid(c);
+    const SurfaceMode mode = readSurfaceMode(c);
     b.dem = buildDem(c, dropSphere(c));
     const FluidProperties props = b.fluid.solver->properties();
     const CouplingParams params = readCouplingParams(c, &props);

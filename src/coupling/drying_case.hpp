@@ -17,6 +17,9 @@ struct DryingSetup {
 };
 
 InsertionSphere dropSphere(const Case& c);
+// The fluid's and the DEM's cross-key checks, the drop's and the surface mode's, without
+// building anything. Throws CaseError naming the key.
+void checkDryingCase(const Case& c);
 DryingSetup buildDrying(const Case& c);
 
 } // namespace granula

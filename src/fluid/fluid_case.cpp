@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 namespace granula {
 
@@ -176,19 +177,36 @@ EvaporationParams readEvaporation(const Case& c, double* temperature) {
     return e;
 }
 
+namespace {
+
+// The drop's centre (drop.centre, or the box's centre) and radius; a drop must fit in the box.
+std::pair<Vec3, double> dropInBox(const Case& c, const Grid& g) {
+    const Vec3 centre =
+        c.has("drop.centre") ? c.vector("drop.centre") : g.origin + 0.5 * g.extent();
+    const double radius = 0.5 * c.real("drop.diameter");
+    const Vec3 lo = g.origin, hi = g.origin + g.extent();
+    for (int d = 0; radius > 0 && d < 3; ++d)
+        if (centre[d] - radius < lo[d] || centre[d] + radius > hi[d])
+            c.fail("drop.diameter", "the drop does not fit in the box");
+    return {centre, radius};
+}
+
+} // namespace
+
+void checkFluidCase(const Case& c) {
+    dropInBox(c, readFluidGrid(c));
+    readFluidProperties(c);
+    readFluidOptions(c);
+    readEvaporation(c);
+}
+
 FluidSetup buildFluid(const Case& c) {
     FluidSetup s;
     const Grid g = readFluidGrid(c);
+    const auto [centre, radius] = dropInBox(c, g);
     s.solver = std::make_unique<FluidSolver>(g, readFluidProperties(c), readFluidOptions(c));
-    s.dropCentre = c.has("drop.centre") ? c.vector("drop.centre") : g.origin + 0.5 * g.extent();
-    s.dropRadius = 0.5 * c.real("drop.diameter");
-    if (s.dropRadius > 0) {
-        const Vec3 lo = g.origin, hi = g.origin + g.extent();
-        for (int d = 0; d < 3; ++d)
-            if (s.dropCentre[d] - s.dropRadius < lo[d] || s.dropCentre[d] + s.dropRadius > hi[d])
-                c.fail("drop.diameter", "the drop does not fit in the box");
-        s.solver->setSphere(s.dropCentre, s.dropRadius);
-    }
+    s.dropCentre = centre, s.dropRadius = radius;
+    if (s.dropRadius > 0) s.solver->setSphere(s.dropCentre, s.dropRadius);
     s.evaporation = c.boolean("evaporation.enabled");
     s.evap = readEvaporation(c, &s.temperature);
     return s;

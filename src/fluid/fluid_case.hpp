@@ -24,6 +24,10 @@ Grid readFluidGrid(const Case& c);
 FluidProperties readFluidProperties(const Case& c);
 FluidOptions readFluidOptions(const Case& c);
 EvaporationParams readEvaporation(const Case& c, double* temperature = nullptr);
+// The cross-key checks of buildFluid without building anything (the drop inside the box, the
+// boundaries in pairs, ...), for `granula info` and a study's check before its runs start.
+// Throws CaseError naming the key.
+void checkFluidCase(const Case& c);
 FluidSetup buildFluid(const Case& c);
 
 } // namespace granula

@@ -118,16 +118,25 @@ std::filesystem::path positionsFile(const Case& c) {
     return file;
 }
 
-Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double R) {
+// The particles to insert at random: insertion.count, or as many as insertion.solid_fraction
+// of the sphere of radius R holds; random insertion places at most 0.38.
+std::size_t insertionCount(const Case& c, double radius, double R) {
     const bool hasFraction = c.has("insertion.solid_fraction"), hasCount = c.has("insertion.count");
     if (hasFraction == hasCount)
         c.fail("insertion.solid_fraction", "give exactly one of insertion.solid_fraction and "
                                            "insertion.count");
-    s.count = hasCount ? std::size_t(c.integer("insertion.count"))
-                       : particleCountFor(R, s.radius, c.real("insertion.solid_fraction"));
-    if (double(s.count) * std::pow(s.radius / R, 3) > 0.38)
+    const std::size_t n = hasCount
+                              ? std::size_t(c.integer("insertion.count"))
+                              : particleCountFor(R, radius, c.real("insertion.solid_fraction"));
+    if (double(n) * std::pow(radius / R, 3) > 0.38)
         c.fail(hasCount ? "insertion.count" : "insertion.solid_fraction",
                "more particles than random insertion can place (solid fraction above 0.38)");
+    return n;
+}
+
+Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double R) {
+    const bool hasCount = c.has("insertion.count");
+    s.count = insertionCount(c, s.radius, R);
 
     const auto t0 = std::chrono::steady_clock::now();
     InsertionResult ins;
@@ -158,9 +167,6 @@ Particles insertParticles(const Case& c, DemSetup& s, const Vec3& centre, double
 // engine's material and time step are derived from those), centres inside the box.
 Particles particlesFromFile(const Case& c, DemSetup& s, const Vec3& lo, const Vec3& hi, double R) {
     const std::string key = "insertion.positions_file";
-    if (c.given("insertion.solid_fraction") || c.given("insertion.count"))
-        c.fail(key, "give either insertion.positions_file or insertion.solid_fraction / "
-                    "insertion.count, not both");
     const std::filesystem::path file = positionsFile(c);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<FileParticle> rows;
@@ -223,13 +229,9 @@ std::size_t caseParticleCount(const Case& c, std::optional<InsertionSphere> sphe
     return 0;
 }
 
-DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere) {
-    DemSetup s;
-    s.material = readMaterial(c);
-    s.radius = c.real("particles.radius");
-    s.rayleighTime = s.material.rayleighTime(s.radius);
-    s.dt = demTimeStep(c, s.material, s.radius);
-
+void checkDemCase(const Case& c, std::optional<InsertionSphere> sphere) {
+    const double radius = c.real("particles.radius");
+    demTimeStep(c, readMaterial(c), radius);
     const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
     for (int k = 0; k < 3; ++k)
         if (!(hi[k] > lo[k])) c.fail("domain.max", "must exceed domain.min in every component");
@@ -239,7 +241,25 @@ DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere) {
         if (centre[k] - R < lo[k] || centre[k] + R > hi[k])
             c.fail(sphere ? sphere->key : "insertion.diameter",
                    "the insertion sphere must lie inside the domain box");
-    if (2.0 * s.radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
+    if (2.0 * radius >= R) c.fail("particles.radius", "particles must be smaller than the drop");
+    if (!c.has("insertion.positions_file"))
+        insertionCount(c, radius, R);
+    else if (c.given("insertion.solid_fraction") || c.given("insertion.count"))
+        c.fail("insertion.positions_file", "give either insertion.positions_file or "
+                                           "insertion.solid_fraction / insertion.count, not both");
+}
+
+DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere) {
+    checkDemCase(c, sphere);
+    DemSetup s;
+    s.material = readMaterial(c);
+    s.radius = c.real("particles.radius");
+    s.rayleighTime = s.material.rayleighTime(s.radius);
+    s.dt = demTimeStep(c, s.material, s.radius);
+
+    const Vec3 lo = c.vector("domain.min"), hi = c.vector("domain.max");
+    const Vec3 centre = sphere ? sphere->centre : c.vector("insertion.centre");
+    const double R = sphere ? sphere->radius : 0.5 * c.real("insertion.diameter");
 
     Particles p;
     if (c.has("insertion.positions_file"))

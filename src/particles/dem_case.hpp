@@ -36,8 +36,11 @@ struct DemSetup {
     std::unique_ptr<Dem> dem;
 };
 
-// Checks cross-key consistency (time step against the stability limit, walls, ...) and
-// inserts the particles. Throws CaseError naming the key.
+// Cross-key consistency without inserting anything: the time step against the stability
+// limit, the insertion sphere inside the box and larger than a particle, one way to say how
+// many particles. Throws CaseError naming the key.
+void checkDemCase(const Case& c, std::optional<InsertionSphere> sphere = std::nullopt);
+// Checks as checkDemCase does and inserts the particles.
 DemSetup buildDem(const Case& c, std::optional<InsertionSphere> sphere = std::nullopt);
 Material readMaterial(const Case& c);
 // Particles the case will have: from the positions file, the count or the solid fraction.

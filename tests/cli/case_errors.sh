@@ -16,6 +16,13 @@ expect "particles.poisson_ratio = 0.7 is out of range" run "$c" -o "$out/x" --se
 expect "dem.time_step" run "$c" -o "$out/x" --set dem.time_step=1e-5
 expect "coupling.reaction_lead = 1.5 is out of range: allowed \[0, 1\]" run "$src/tests/cases/tiny_drop.toml" -o "$out/x" --set coupling.reaction_lead=1.5
 expect "particles.density has the wrong type" info "$c" --set 'particles.density="x"'
+# Checks across keys, made by info and run alike (before any output is written).
+tiny="$src/tests/cases/tiny_drop.toml"
+expect "drop.diameter = 0.0002: the drop does not fit in the box" info "$tiny" --set drop.diameter=200e-6
+expect "drop.diameter = 0.0002: the drop does not fit in the box" run "$tiny" -o "$out/y" --set drop.diameter=200e-6
+test ! -e "$out/y/case.toml" || { echo "a case that does not fit wrote its case.toml"; fail=1; }
+expect "surface.mode = \"analytic\": a drying case takes the surface from the liquid field" info "$tiny" --set surface.mode=analytic
+expect "particles.radius = 4e-05: particles must be smaller than the drop" info "$tiny" --set particles.radius=40e-6
 grep -v "^youngs_modulus" "$c" > "$out/missing.toml"
 expect "missing required key 'particles.youngs_modulus'" info "$out/missing.toml"
 test ! -e "$out/x/history.csv" || { echo "a refused case started running"; fail=1; }

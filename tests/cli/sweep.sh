@@ -105,4 +105,8 @@ bad() { # pattern, then the [axes] body
 bad "particles.cohesion_dyr" '"particles.cohesion_dyr" = [1.0]'
 bad "is an empty list" '"particles.cohesion_dry" = []'
 bad "particles.poisson_ratio = 0.7 is out of range" '"particles.poisson_ratio" = [0.3, 0.7]'
+# A value every key allows on its own, which the case's geometry does not: the second run's
+# sphere of particles would stick out of the 1 mm box.
+bad "insertion.diameter = 0.0015: the insertion sphere must lie inside the domain box" \
+  '"insertion.diameter" = [200e-6, 1.5e-3]'
 echo "sweep ok"
