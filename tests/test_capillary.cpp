@@ -178,6 +178,22 @@ TEST(CapillaryForce, PassageWorkIsTheIntegralNotThePrintedEq20) {
         const auto energy = CapillaryLawParams::from(sigma, theta, CapillaryLaw::SurfaceEnergy);
         const double we = passageIntegral([&](double h) { return capillaryForce(energy, h, r); });
         EXPECT_NEAR(passageWork(energy, r), we, 1e-7 * pi * sigma * r * r) << deg;
+        EXPECT_NEAR(we, 4.0 * pi * sigma * r * r * std::cos(theta), 1e-7 * sigma * r * r) << deg;
+        // Pointwise 2 pi r sigma (cos Theta + cos omega), omega = arccos(-h/r); its equilibrium
+        // is eq. 18's, h = r cos Theta, with the stiffness 2 pi sigma.
+        for (double x : {-0.9, -0.4, 0.0, 0.3, 0.8})
+            EXPECT_NEAR(capillaryForce(energy, x * r, r),
+                        2 * pi * r * sigma * (std::cos(theta) + std::cos(std::acos(-x))),
+                        1e-12 * 2 * pi * r * sigma)
+                << deg << " " << x;
+        if (deg > 0.0 && deg < 180.0) {
+            const double heq = r * std::cos(theta), e = 1e-6 * r;
+            EXPECT_NEAR(capillaryForce(energy, heq, r), 0.0, 1e-12 * 2 * pi * r * sigma) << deg;
+            const double k =
+                -(capillaryForce(energy, heq + e, r) - capillaryForce(energy, heq - e, r)) /
+                (2 * e);
+            EXPECT_NEAR(k / (2 * pi * sigma), 1.0, 1e-6) << deg;
+        }
     }
     // The printed eq. 20 is 9 pi / 32 of the integral: 11.6 % too small.
     EXPECT_NEAR(paperPrintedPassageWork(sigma, r, 1.0) /
@@ -799,11 +815,11 @@ TEST(CapillaryValidations, ReducedCommandsWriteTheirTablesAndPassForAnalyticAndP
     const auto dir = std::filesystem::temp_directory_path() / "granula_test_capillary";
     std::filesystem::create_directories(dir);
     ValidationOptions o{dir, true};
+    // Every check with a tolerance must pass, the paper's estimator's outcome checks too (its
+    // errors are measured, with no tolerance, and cannot fail).
     auto strict = [](const std::vector<Check>& checks) {
-        for (const auto& c : checks)
-            if (c.name.rfind("alpha_gradient", 0) != 0) {
-                EXPECT_TRUE(c.passed) << c.name;
-            }
+        ASSERT_GE(checks.size(), 8u);
+        for (const auto& c : checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.measured;
     };
     strict(validateCapillaryEnergy(o));
     strict(validateCapillaryPinning(o));

@@ -289,10 +289,19 @@ TEST(ContactHistory, SurvivesRebuildAndIsDroppedWhenTheContactOpens) {
     // Nonzero history exists (friction was active).
     EXPECT_TRUE(
         std::any_of(before.begin(), before.end(), [](auto& t) { return std::get<2>(t) != 0.0; }));
-    // Move particle 0 far away: its contacts open and their history goes.
-    dem->particles().position[0] += Vec3{1e-3, 0, 0};
+    // Move the particle with the most listed contacts far away: its contacts open and their
+    // history goes.
+    std::size_t mover = 0, most = 0;
+    for (std::size_t i = 0; i < dem->particles().size(); ++i) {
+        std::size_t held = 0;
+        for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+            held += nl.flags[k] && norm2(nl.shear[k]) > 0.0;
+        if (held > most) most = held, mover = i;
+    }
+    ASSERT_GE(most, 2u); // contacts with history to drop
+    dem->particles().position[mover] += Vec3{1e-3, 0, 0};
     dem->computeForces();
-    for (auto k = nl.offset[0]; k < nl.offset[1]; ++k) {
+    for (auto k = nl.offset[mover]; k < nl.offset[mover + 1]; ++k) {
         EXPECT_EQ(nl.flags[k], 0);
         EXPECT_EQ(norm2(nl.shear[k]), 0.0);
     }

@@ -103,7 +103,13 @@ TEST(Rebuild, HappensWhenAnUnlistedPairTouches) {
     }
     EXPECT_EQ(touched, 201);
     EXPECT_EQ(dem.neighbors().builds(), 2);
-    EXPECT_GT(dem.particles().velocity[1].x, 0.25); // the collision happened (elastic: ~0.3)
+    // The collision is over, and it was elastic and head-on between equal masses: the
+    // velocities exchanged (to the Verlet step's energy error), the momentum exactly kept.
+    const auto& v = dem.particles().velocity;
+    EXPECT_GT(norm(dem.particles().position[1] - dem.particles().position[0]), 2 * r);
+    EXPECT_NEAR(v[1].x, 0.3, 1e-3);
+    EXPECT_NEAR(v[0].x, 0.0, 1e-3);
+    EXPECT_NEAR(v[0].x + v[1].x, 0.3, 1e-12);
 }
 
 // Three threads (more than there are cores here) split the particles in three ranges; the

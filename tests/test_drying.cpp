@@ -93,8 +93,10 @@ Outcome dryTinyDrop(int threads, const std::string& text = tinyDrop()) {
 TEST(Drying, TinyDropDriesWithMomentumBalancedAtEveryStep) {
     const Outcome a = dryTinyDrop(1);
     EXPECT_LT(a.liquidLeft, 1e-3);
-    // d2-law: R0^2 / (2 D c_f / rho_l x 8) = 2.0 ms; the particles do not change it much.
-    EXPECT_NEAR(a.time, 2.0e-3, 0.5e-3);
+    // d2-law: R0^2 / (2 D c_f / rho_l x 8) = 2.0 ms for the drop without particles. With them
+    // it dries at 2.03 to 2.16 ms with the solver variants and tolerances (the tests below).
+    EXPECT_GT(a.time, 1.95e-3);
+    EXPECT_LT(a.time, 2.25e-3);
     EXPECT_TRUE(a.inside);
     EXPECT_LT(a.worstMomentumError, 1e-12);
     EXPECT_GT(a.packing, 0.1);

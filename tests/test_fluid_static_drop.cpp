@@ -101,12 +101,17 @@ TEST(FluidViscosity, PeriodicShearWaveDecaysAtNuKSquared) {
             for (int i = 0; i <= g.nx; ++i) ux(i, j, kk) = U * std::sin(k * (j + 0.5) * g.dx);
     const double nu = 1e-6, tEnd = 1 / (nu * k * k);
     const int steps = 40;
+    const double start = s.maxSpeed(); // the face samples' largest, 0.995 U
     for (int n = 0; n < steps; ++n) s.step(tEnd / steps);
     // The discrete Laplacian's eigenvalue, so that only the time error is measured.
     const double kh = 4 / (g.dx * g.dx) * std::pow(std::sin(k * g.dx / 2), 2);
     const double expected = U * std::exp(-nu * kh * tEnd);
     EXPECT_NEAR(s.maxSpeed() / expected, 1.0, 0.02);
     EXPECT_LT(s.maxSpeed(), U * std::exp(-0.9));
+    // The scheme's own answer: each implicit step multiplies the mode by 1/(1 + ν λ_h Δt), to
+    // the viscous solve's tolerance: 3·10⁻¹¹ measured (a viscosity off by 10⁻⁷ fails this).
+    const double exact = start * std::pow(1 + nu * kh * tEnd / steps, -steps);
+    EXPECT_NEAR(s.maxSpeed() / exact, 1.0, 1e-8);
 }
 
 TEST(FluidViscosity, TaylorGreenVortexDecaysAtTwoNuKSquared) {
@@ -137,10 +142,16 @@ TEST(FluidViscosity, TaylorGreenVortexDecaysAtTwoNuKSquared) {
                 }
         const double nu = 1e-6, tEnd = 1 / (2 * nu * k * k);
         const int steps = 80;
+        const double start = s.maxSpeed();
         for (int n = 0; n < steps; ++n) s.step(tEnd / steps);
         const double kh = 4 / (h * h) * std::pow(std::sin(k * h / 2), 2);
         const double expected = U * std::exp(-2 * nu * kh * tEnd);
         EXPECT_NEAR(s.maxSpeed() / expected, 1.0, 0.02);
+        // The scheme's own factor per step, as above: 2·10⁻⁷ measured with the explicit cross
+        // terms (their lag), less coupled.
+        const double a = nu * kh * tEnd / steps;
+        const double factor = coupled ? 1 / (1 + 2 * a) : (1 + a) / (1 + 3 * a);
+        EXPECT_NEAR(s.maxSpeed() / (start * std::pow(factor, steps)), 1.0, 1e-6);
         EXPECT_LT(s.divergenceNorm(), 1e-9 * U / h);
     }
 }

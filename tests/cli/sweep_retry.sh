@@ -38,14 +38,18 @@ base = "heavy.toml"
 TOML
 set +e
 "$granula" sweep "$out/fixed.toml" -o "$out/f" --threads 1 > "$out/flog.txt" 2>&1
+rc=$?
 set -e
+test "$rc" -ne 0 || { echo "a sweep with a failed run returned 0 (cfl fixed)"; exit 1; }
 grep -q "run cohesion_wet-75000.0 blew up on the CFL check; not tried again, as the study sets solver.cfl itself" "$out/flog.txt" ||
   { cat "$out/flog.txt"; exit 1; }
 test "$(grep -c "blow-up at fluid step" "$out/f/cohesion_wet-75000.0/log.txt")" -eq 1
 # Without retries: one try.
 set +e
 "$granula" sweep "$out/study.toml" -o "$out/n" --threads 1 --no-retry > "$out/nlog.txt" 2>&1
+rc=$?
 set -e
+test "$rc" -ne 0 || { echo "a sweep with a failed run returned 0 (--no-retry)"; exit 1; }
 if grep -q "trying it once more" "$out/nlog.txt"; then echo "--no-retry retried"; exit 1; fi
 test "$(grep -c "blow-up at fluid step" "$out/n/cohesion_wet-75000.0/log.txt")" -eq 1
 # An overlap blow-up is tried again the same way: here a wet cohesion 200 times the case's pulls
@@ -55,7 +59,9 @@ grep -q "^cohesion_wet = 3e7$" "$out/sticky.toml"
 one_row_study "$out/sticky_study.toml" sticky.toml particles.cohesion_dry 150e3
 set +e
 "$granula" sweep "$out/sticky_study.toml" -o "$out/o" --threads 1 > "$out/olog.txt" 2>&1
+rc=$?
 set -e
+test "$rc" -ne 0 || { echo "a sweep with a failed run returned 0 (overlap)"; exit 1; }
 run="$out/o/cohesion_dry-150000.0"
 grep -q "blow-up at fluid step .*: an overlap reached" "$run/log.txt" || { cat "$run/log.txt"; exit 1; }
 grep -q "run cohesion_dry-150000.0 blew up (see $run/log.txt); trying it once more from the start with solver.cfl=0.2$" "$out/olog.txt" ||
