@@ -249,8 +249,8 @@ TEST(FluidCurvature, CappedWhereTheInterfaceIsNotResolved) {
 
 TEST(FluidCurvature, ParaboloidsOnASmallSphere) {
     // A drop of 2.5 cells radius has no complete height columns: every interface cell takes
-    // the paraboloid through the fragments of its block. κ = 2/R within 20 % on average and
-    // 30 % in every cell (measured: +14 %, worst 22 %; the fit over a block of the drop's own
+    // the paraboloid through the fragments of its block. κ = 2/R within 16 % on average and
+    // 25 % in every cell (measured: +14 %, worst 22 %; the fit over a block of the drop's own
     // size overestimates, see curvature.cpp).
     Grid g;
     g.nx = g.ny = g.nz = 16;
@@ -268,8 +268,8 @@ TEST(FluidCurvature, ParaboloidsOnASmallSphere) {
             mean += kappa[c] * R / 2 / st.interfaceCells;
             worst = std::max(worst, std::abs(kappa[c] * R / 2 - 1));
         }
-    EXPECT_NEAR(mean, 1.0, 0.2);
-    EXPECT_LT(worst, 0.3);
+    EXPECT_NEAR(mean, 1.0, 0.16);
+    EXPECT_LT(worst, 0.25);
 }
 
 TEST(FluidCurvature, FallbacksDoNotDependOnTheThreadCount) {

@@ -72,8 +72,20 @@ TEST(Evaporation, NeverAddsLiquidAndKeepsAlphaInRange) {
     auto st = applyEvaporation(g, alpha, kappa, has, p, 1.0);
     EXPECT_EQ(st.volumeRemoved, 0.0);
     EXPECT_EQ(alpha, before);
-    // Positive curvature and a huge step: the interface cells empty, none goes below zero.
+    // Positive curvature: eq. 12 takes ½ D κ (c_f − c_∞)/ρ_l per unit area and time, over the
+    // flat interface's 8 × 8 cell faces, all from the layer that holds it.
     for (auto& k : kappa) k = -k;
+    {
+        auto a = alpha;
+        const double dt = 1e-3;
+        const auto small = applyEvaporation(g, a, kappa, has, p, dt);
+        const double expected = 0.5 * p.diffusion * 1e4 * (p.surfaceVapour - p.ambientVapour) /
+                                p.liquidDensity * 64 * g.dx * g.dx * dt;
+        EXPECT_NEAR(small.volumeRemoved / expected, 1.0, 1e-12);
+        EXPECT_EQ(small.cells, 64);
+        EXPECT_EQ(small.limited, 0);
+    }
+    // A huge step: the interface cells empty, none goes below zero.
     st = applyEvaporation(g, alpha, kappa, has, p, 10.0);
     EXPECT_GT(st.volumeRemoved, 0.0);
     for (double a : alpha) {

@@ -18,7 +18,12 @@ first, last = rows[0], rows[-1]
 for r in rows:
     w, l = float(r["liquid_on_walls"]), float(r["liquid_left"])
     assert 0 < w <= l * (1 + 1e-9), (r["time"], w, l)
-assert float(first["liquid_on_walls"]) > 0.01, first["liquid_on_walls"]
+# At the start, the cap of the drop (R = 40 um, touching the x- side) within the wall cells'
+# layer, h = dx = 160/12 um: h^2 (3R - h) / (4 R^3) = 0.0740 of its volume.
+R, h = 40e-6, 160e-6 / 12
+cap = h * h * (3 * R - h) / (4 * R**3)
+w0 = float(first["liquid_on_walls"]) / float(first["liquid_left"])
+assert abs(w0 / cap - 1) < 0.03, (w0, cap)
 PY
 run_value=$(sed -n 's/^  "liquid_on_walls": \(.*\),$/\1/p' "$out/r/granule.json")
 column() { python3 -c "import csv, sys; print(list(csv.DictReader(open(sys.argv[1])))[-1][sys.argv[2]])" "$@"; }
