@@ -30,6 +30,18 @@ cp "$out/run/granule.json" "$out/granule_before.json"
 "$granula" analyze "$out/run" --snapshot "$out/run/vtk/particles_00001.vtu" | grep -q "packing density"
 test -s "$out/run/analysis/particles_00001/granule.json"
 cmp "$out/run/granule.json" "$out/granule_before.json" # the run's own granule stays
+# analyze of the last snapshot measures the granule the run measured in memory (the positions
+# go through the .vtu's digits): the same packing densities, cluster and coordination.
+"$granula" analyze "$out/run" --snapshot "$out/run/vtk/particles_00002.vtu" -o "$out/again" > /dev/null
+/usr/bin/python3 - "$out/run/granule.json" "$out/again/granule.json" <<'PY'
+import json, sys
+run, again = (json.load(open(f)) for f in sys.argv[1:])
+for k in ("packing_density_hull", "packing_density_equivalent_sphere", "mean_coordination",
+          "outer_radius", "radius_of_gyration"):
+    assert abs(again[k] - run[k]) <= 1e-6 * abs(run[k]), (k, run[k], again[k])
+for k in ("particles", "granule_particles", "strays"):
+    assert again[k] == run[k], (k, run[k], again[k])
+PY
 # The resolved case runs again as given.
 "$granula" info "$out/run/case.toml" > /dev/null
 echo "run_dem_case ok"
