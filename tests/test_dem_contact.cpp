@@ -103,7 +103,33 @@ TEST(Cohesion, WithoutCohesionAnOverlappingPairSeparates) {
     m.cohesionDry = m.cohesionWet = 0;
     const auto apart = cohesivePairAtRest(m, r, 0.02 * r, 2e-4, 0.1);
     EXPECT_GT(apart.distance, 2 * r);
-    EXPECT_GT(apart.separatingSpeed, 0.0);
+    // The speed it leaves with, from an independent integration of the damped Hertz law
+    // m* x'' = -(2/3) Ebar sqrt(rbar) x^{3/2} - gamma sqrt(rbar x) x' from x = 0.02 r at rest
+    // (RK4, as in DampedImpact above) until the overlap x is gone.
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double ms = mass / 2, rb = r / 2;
+    auto a = [&](double x, double u) {
+        return x <= 0 ? 0.0
+                      : (-(2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rb) * std::pow(x, 1.5) -
+                         m.damping * std::sqrt(rb * x) * u) /
+                            ms;
+    };
+    double x = 0.02 * r, u = 0, leaving = NAN;
+    const double h = 1e-11;
+    for (int i = 0; i < 5000000; ++i) {
+        double k1x = u, k1u = a(x, u);
+        double k2x = u + h / 2 * k1u, k2u = a(x + h / 2 * k1x, k2x);
+        double k3x = u + h / 2 * k2u, k3u = a(x + h / 2 * k2x, k3x);
+        double k4x = u + h * k3u, k4u = a(x + h * k3x, k4x);
+        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        u += h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
+        if (x <= 0) {
+            leaving = -u;
+            break;
+        }
+    }
+    ASSERT_TRUE(std::isfinite(leaving));
+    EXPECT_NEAR(apart.separatingSpeed / leaving, 1.0, 5e-3); // 1.7e-3 measured
 }
 
 TEST(Cohesion, IntersectionAreaOfEqualAndUnequalSpheres) {
