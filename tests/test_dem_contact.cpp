@@ -20,6 +20,33 @@ Material elasticMaterial() {
 }
 const double r = kTableTwoRadius;
 
+// The normal speed with which an equal-sphere pair leaves contact, by an independent RK4
+// integration of m* x'' = -(2/3) Ebar sqrt(rbar) x^{3/2} - gamma sqrt(rbar x) x' for the
+// overlap x, from x0 at speed u0 (x' = u0) until the overlap is gone. NAN if it never is.
+double leavingSpeed(const Material& m, double x0, double u0) {
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double ms = mass / 2, rb = r / 2;
+    auto a = [&](double x, double u) {
+        return x <= 0 ? 0.0
+                      : (-(2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rb) * std::pow(x, 1.5) -
+                         m.damping * std::sqrt(rb * x) * u) /
+                            ms;
+    };
+    double x = x0, u = u0;
+    const double h = 1e-11;
+    for (int i = 0; i < 5000000; ++i) {
+        double k1x = u, k1u = a(x, u);
+        double k2x = u + h / 2 * k1u, k2u = a(x + h / 2 * k1x, k2x);
+        double k3x = u + h / 2 * k2u, k3u = a(x + h / 2 * k2x, k3x);
+        double k4x = u + h * k3u, k4u = a(x + h * k3x, k4x);
+        double xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        double un = u + h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
+        if (i > 0 && xn <= 0) return std::abs(un);
+        x = xn, u = un;
+    }
+    return NAN;
+}
+
 } // namespace
 
 // 1. Head-on impact: Hertz's contact time t_c = 2.868 (m*^2 / (R* E*^2 v))^{1/5}.
@@ -46,34 +73,12 @@ TEST(HertzImpact, VerletIsSecondOrderInTheTimeStep) {
 }
 
 // 2. Damped impact: the restitution coefficient against an independent integration of
-// m* x'' = -(2/3) Ebar sqrt(rbar) x^{3/2} - gamma sqrt(rbar x) x' (RK4, written here).
+// the damped Hertz law (leavingSpeed, above, from first touch at the impact speed).
 TEST(DampedImpact, RestitutionMatchesIndependentOdeWithinHalfPercent) {
     Material m = elasticMaterial();
     m.damping = 0.2;
     const double v = 1.0;
-    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    const double ms = mass / 2, rb = r / 2;
-    auto a = [&](double x, double u) {
-        return x <= 0 ? 0.0
-                      : (-(2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rb) * std::pow(x, 1.5) -
-                         m.damping * std::sqrt(rb * x) * u) /
-                            ms;
-    };
-    double x = 0, u = v, eRef = NAN;
-    const double h = 1e-11;
-    for (int i = 0; i < 5000000; ++i) {
-        double k1x = u, k1u = a(x, u);
-        double k2x = u + h / 2 * k1u, k2u = a(x + h / 2 * k1x, k2x);
-        double k3x = u + h / 2 * k2u, k3u = a(x + h / 2 * k2x, k3x);
-        double k4x = u + h * k3u, k4u = a(x + h * k3x, k4x);
-        double xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
-        double un = u + h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
-        if (i > 0 && xn <= 0) {
-            eRef = std::abs(un) / v;
-            break;
-        }
-        x = xn, u = un;
-    }
+    const double eRef = leavingSpeed(m, 0.0, v) / v;
     ASSERT_TRUE(std::isfinite(eRef));
     EXPECT_LT(eRef, 0.99); // damping did something
     const auto hit = headOnCollision(m, r, v, 100);
@@ -103,31 +108,9 @@ TEST(Cohesion, WithoutCohesionAnOverlappingPairSeparates) {
     m.cohesionDry = m.cohesionWet = 0;
     const auto apart = cohesivePairAtRest(m, r, 0.02 * r, 2e-4, 0.1);
     EXPECT_GT(apart.distance, 2 * r);
-    // The speed it leaves with, from an independent integration of the damped Hertz law
-    // m* x'' = -(2/3) Ebar sqrt(rbar) x^{3/2} - gamma sqrt(rbar x) x' from x = 0.02 r at rest
-    // (RK4, as in DampedImpact above) until the overlap x is gone.
-    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    const double ms = mass / 2, rb = r / 2;
-    auto a = [&](double x, double u) {
-        return x <= 0 ? 0.0
-                      : (-(2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rb) * std::pow(x, 1.5) -
-                         m.damping * std::sqrt(rb * x) * u) /
-                            ms;
-    };
-    double x = 0.02 * r, u = 0, leaving = NAN;
-    const double h = 1e-11;
-    for (int i = 0; i < 5000000; ++i) {
-        double k1x = u, k1u = a(x, u);
-        double k2x = u + h / 2 * k1u, k2u = a(x + h / 2 * k1x, k2x);
-        double k3x = u + h / 2 * k2u, k3u = a(x + h / 2 * k2x, k3x);
-        double k4x = u + h * k3u, k4u = a(x + h * k3x, k4x);
-        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
-        u += h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
-        if (x <= 0) {
-            leaving = -u;
-            break;
-        }
-    }
+    // The speed it leaves with, from the independent integration of the damped Hertz law
+    // (leavingSpeed) from x = 0.02 r at rest.
+    const double leaving = leavingSpeed(m, 0.02 * r, 0.0);
     ASSERT_TRUE(std::isfinite(leaving));
     EXPECT_NEAR(apart.separatingSpeed / leaving, 1.0, 5e-3); // 1.7e-3 measured
 }
