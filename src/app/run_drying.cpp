@@ -283,10 +283,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     std::optional<HistoryCsv> budget;
     if (fluid.options().momentumBudget) {
         std::vector<std::string> cols = {"time"};
+        for (std::string& col : fluidBudgetColumns()) cols.push_back(std::move(col));
         for (const char* term :
-             {"fluid", "outside", "interface", "advection", "force", "viscous", "surface",
-              "pressure", "particles", "coupling", "centre_shift_evaporation", "centre_shift_flow"})
-            for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(term) + axis);
+             {"particles", "coupling", "centre_shift_evaporation", "centre_shift_flow"})
+            appendBudgetColumns(cols, term);
         const auto file = o.outputDir / "momentum_budget.csv";
         budget.emplace(o.restart && std::filesystem::exists(file)
                            ? HistoryCsv::resume(file, cols, fluid.time())
@@ -403,12 +403,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                      run.liquidOnWalls(),
                      granule.liquidAtGranule});
         if (budget) {
-            const MomentumBudget& b = fluid.momentumBudget();
             const auto& pb = run.particleMomentum();
             std::vector<double> row = {fluid.time()};
-            for (const Vec3& v : {fluid.momentum() - fluidMomentumAtStart, b.outside, b.interface,
-                                  b.advection, b.force, b.viscous, b.surface, b.pressure, pb.change,
-                                  pb.coupling, pb.centreShiftEvaporation, pb.centreShiftFlow})
+            appendFluidBudget(row, fluid.momentum() - fluidMomentumAtStart, fluid.momentumBudget());
+            for (const Vec3& v :
+                 {pb.change, pb.coupling, pb.centreShiftEvaporation, pb.centreShiftFlow})
                 row.insert(row.end(), {v.x, v.y, v.z});
             budget->row(row);
         }

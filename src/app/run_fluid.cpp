@@ -74,12 +74,9 @@ int runFluidCase(const Case& c, const RunOptions& o) {
     // The momentum budget (output.momentum_budget): the fluid's terms of a drying run's budget,
     // summed from the start, one row per history row.
     std::optional<HistoryCsv> budget;
-    static constexpr const char* kTerms[] = {"fluid", "outside", "interface", "advection",
-                                             "force", "viscous", "surface",   "pressure"};
     if (s.options().momentumBudget) {
         std::vector<std::string> cols = {"time"};
-        for (const char* term : kTerms)
-            for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(term) + axis);
+        for (std::string& col : fluidBudgetColumns()) cols.push_back(std::move(col));
         budget.emplace(o.outputDir / "momentum_budget.csv", cols);
     }
     const Vec3 momentumAtStart = s.momentum();
@@ -121,11 +118,8 @@ int runFluidCase(const Case& c, const RunOptions& o) {
         history.row({s.time(), s.liquidVolume(), s.kineticEnergy(), s.maxSpeed(), s.interfaceArea(),
                      lastDt, double(last.pressureIterations), evaporated});
         if (budget) {
-            const MomentumBudget& b = s.momentumBudget();
             std::vector<double> row = {s.time()};
-            for (const Vec3& v : {s.momentum() - momentumAtStart, b.outside, b.interface,
-                                  b.advection, b.force, b.viscous, b.surface, b.pressure})
-                row.insert(row.end(), {v.x, v.y, v.z});
+            appendFluidBudget(row, s.momentum() - momentumAtStart, s.momentumBudget());
             budget->row(row);
         }
     };

@@ -736,6 +736,24 @@ double FluidSolver::liquidVolumeNear(const std::vector<Vec3>& x,
     return sumNearSpheres(grid_, periodic_, alpha_, x, r) * grid_.cellVolume();
 }
 
+void appendBudgetColumns(std::vector<std::string>& cols, const char* term) {
+    for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(term) + axis);
+}
+
+std::vector<std::string> fluidBudgetColumns() {
+    std::vector<std::string> cols;
+    for (const char* term :
+         {"fluid", "outside", "interface", "advection", "force", "viscous", "surface", "pressure"})
+        appendBudgetColumns(cols, term);
+    return cols;
+}
+
+void appendFluidBudget(std::vector<double>& row, const Vec3& fluidChange, const MomentumBudget& b) {
+    for (const Vec3& v : {fluidChange, b.outside, b.interface, b.advection, b.force, b.viscous,
+                          b.surface, b.pressure})
+        row.insert(row.end(), {v.x, v.y, v.z});
+}
+
 Vec3 FluidSolver::momentum() const {
     return momentumOf(u_, rho_);
 }

@@ -100,6 +100,14 @@ struct MomentumBudget {
     Vec3 pressure;  // the projection (the walls' pressure)
 };
 
+// momentum_budget.csv's fluid part, the same in a fluid run and a drying run: the fluid's
+// change since the start ("fluid"), then the terms above in their order, each as _x, _y and
+// _z columns.
+std::vector<std::string> fluidBudgetColumns();
+void appendFluidBudget(std::vector<double>& row, const Vec3& fluidChange, const MomentumBudget& b);
+// The three columns of a budget term.
+void appendBudgetColumns(std::vector<std::string>& cols, const char* term);
+
 // The same ledger for the kinetic energy Σ ½ ρ_f u_f² ΔV (ρ_f the face mean of the cell
 // densities), J: which part of a step adds or removes it. The volume force's work is in
 // advection. With the surface energy σA beside it, this is where a scheme that should only
