@@ -290,7 +290,7 @@ TEST(AlphaGradientSurface, ThreeCellAverageIsExactWithinHalfACellOfAnAlignedPlan
 }
 
 TEST(AlphaGradientSurface, ThreeCellAverageTiltedAndOnADropStaysNearTheDistance) {
-    // A plane tilted by 30 deg: within dx/2 of it h_c is within 0.1 dx of the distance.
+    // A plane tilted by 30 deg: within dx/2 of it h_c is within 0.02 dx of the distance.
     const FlatField f = flatField(30.0, 5.37 * kCapillaryGridSpacing);
     AlphaGradientSurface a;
     a.update(f.g, f.alpha);
@@ -299,7 +299,7 @@ TEST(AlphaGradientSurface, ThreeCellAverageTiltedAndOnADropStaysNearTheDistance)
         const Vec3 x = f.point + s * f.g.dx * f.n;
         worst = std::max(worst, std::abs(a.sample(x, r).h - f.h(x)));
     }
-    EXPECT_LT(worst, 0.1 * f.g.dx);
+    EXPECT_LT(worst, 0.02 * f.g.dx); // 0.011 dx measured
     // A drop of 7.5 cells, the base case's: the averages (the cut fraction's and the three
     // cells', variance dx^2/12 + 2 dx^2/3 per axis) move the 0.5 level inward by about
     // 3 dx^2/(4R) = 0.1 dx (0.14 measured), and along any radius h_c is R - |x - c| less that
@@ -815,8 +815,9 @@ TEST(CapillaryValidations, ReducedCommandsWriteTheirTablesAndPassForAnalyticAndP
     const auto dir = std::filesystem::temp_directory_path() / "granula_test_capillary";
     std::filesystem::create_directories(dir);
     ValidationOptions o{dir, true};
-    // Every check with a tolerance must pass, the paper's estimator's outcome checks too (its
-    // errors are measured, with no tolerance, and cannot fail).
+    // Every check must pass, the paper's estimator's too: the exact modes' tolerance on the
+    // aligned plane, one above its full-size error on the tilted one (only the raw field's
+    // errors are measured without a tolerance, and the reduced run has no raw field).
     auto strict = [](const std::vector<Check>& checks) {
         ASSERT_GE(checks.size(), 8u);
         for (const auto& c : checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.measured;

@@ -121,7 +121,7 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
     std::vector<Check> checks;
     for (std::size_t s = 0; s < surfaces.size(); ++s) {
         const SurfaceCase& sc = surfaces[s];
-        // alpha_gradient's errors are the estimator's: measured. The raw field's outcomes too.
+        // alpha_gradient's errors are the estimator's; the raw field's outcomes are measured.
         const bool paper = sc.mode == SurfaceMode::AlphaGradient;
         double worst = 0.0, worstPassed = 0.0, worstRepelled = 0.0;
         int mismatch = 0, mismatchFar = 0, n = 0;
@@ -135,10 +135,12 @@ std::vector<Check> validateCapillaryEnergy(const ValidationOptions& o) {
         }
         const std::string detail =
             fmt::format("{} runs; passed {:.2e}, repelled {:.2e}", n, worstPassed, worstRepelled);
+        // The tilted plane's measured 0.099 (the final speed of a passed run; W within ~10 %).
         if (paper)
-            checks.push_back(makeCheck(sc.label + ": max |v/v_exact - 1|", worst,
-                                       std::numeric_limits<double>::infinity(),
-                                       detail + "; measured, the paper's estimator"));
+            checks.push_back(makeCheck(
+                sc.label + ": max |v/v_exact - 1|", worst, estimatorTolerance(sc, 5e-3, 0.15),
+                detail + (sc.rawAlpha ? "; measured, the estimator on the raw field"
+                                      : "; the paper's estimator")));
         else
             checks.push_back(makeCheck(sc.label + ": max |v/v_exact - 1|", worst, 5e-3, detail));
         const double inf = std::numeric_limits<double>::infinity();

@@ -99,7 +99,7 @@ std::vector<Check> validateCapillaryPinning(const ValidationOptions& o) {
 
     for (std::size_t s = 0; s < surfaces.size(); ++s) {
         const SurfaceCase& sc = surfaces[s];
-        // alpha_gradient's errors are the estimator's: measured. The raw field's outcomes too.
+        // alpha_gradient's errors are the estimator's; the raw field's outcomes are measured.
         const bool paper = sc.mode == SurfaceMode::AlphaGradient;
         const double inf = std::numeric_limits<double>::infinity(), strict = sc.rawAlpha ? inf : 0;
         double worst = 0.0;
@@ -119,8 +119,11 @@ std::vector<Check> validateCapillaryPinning(const ValidationOptions& o) {
         const std::string what = sc.label + ": |h_final - r cos Theta| / r";
         const std::string detail = fmt::format("{} pinned runs", pinned);
         if (paper) {
+            // The tilted plane's measured 0.022.
             checks.push_back(
-                makeCheck(what, worst, inf, detail + "; measured, the paper's estimator"));
+                makeCheck(what, worst, estimatorTolerance(sc, 5e-3, 0.04),
+                          detail + (sc.rawAlpha ? "; measured, the estimator on the raw field"
+                                                : "; the paper's estimator")));
             checks.push_back(makeCheck(sc.label + ": pinned on the wrong side", wrongSide, strict));
         } else {
             checks.push_back(makeCheck(what, worst, 5e-3, detail));

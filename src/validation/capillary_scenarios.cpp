@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace granula {
@@ -24,6 +25,7 @@ SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f, bool rawAl
     SurfaceCase s;
     s.mode = mode;
     s.rawAlpha = rawAlpha && mode == SurfaceMode::AlphaGradient;
+    s.tilted = f.tiltDeg != 0.0;
     const double dx = kCapillaryGridSpacing, t = f.tiltDeg * std::numbers::pi / 180.0;
     s.normal = Vec3(std::sin(t), 0.0, std::cos(t));
     // A generic lateral position, so that the particle's column is no symmetry line.
@@ -66,6 +68,11 @@ std::vector<SurfaceCase> capillarySurfaceCases(bool reduced) {
         for (const auto& f : capillaryInterfaces(reduced))
             out.push_back(makeSurfaceCase(SurfaceMode::AlphaGradient, f, true));
     return out;
+}
+
+double estimatorTolerance(const SurfaceCase& s, double aligned, double tilted) {
+    if (s.rawAlpha) return std::numeric_limits<double>::infinity();
+    return s.tilted ? tilted : aligned;
 }
 
 double capillaryParticleMass(double r, double rho) {

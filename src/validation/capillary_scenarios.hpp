@@ -34,6 +34,7 @@ struct SurfaceCase {
     std::string label; // "analytic" or "<mode>/<interface label>", "alpha_gradient_raw/..."
     SurfaceMode mode = SurfaceMode::Analytic;
     bool rawAlpha = false; // alpha_gradient without the three-cell average: measured only
+    bool tilted = false;   // the plane tilted to the grid's axes
     Vec3 point, normal;    // the true plane (normal into the liquid)
     Grid grid;
     std::shared_ptr<const std::vector<double>> alpha; // exact cut fractions, for field modes
@@ -41,6 +42,11 @@ struct SurfaceCase {
     double trueDistance(const Vec3& x) const { return dot(x - point, normal); }
 };
 SurfaceCase makeSurfaceCase(SurfaceMode mode, const FlatInterface& f, bool rawAlpha = false);
+// The tolerance of the paper's estimator (alpha_gradient, the three-cell average) on a surface:
+// on a grid-aligned plane it is exact (h_c = h to the single precision of its fields), so it is
+// held to the exact modes' `aligned`; on the tilted one to `tilted`, set above its measured error.
+// The raw field's errors are only measured (infinite).
+double estimatorTolerance(const SurfaceCase& s, double aligned, double tilted);
 // analytic once, then alpha_gradient and plic for every interface; the full size also the
 // raw-field alpha_gradient (the estimator as printed), for comparison.
 std::vector<SurfaceCase> capillarySurfaceCases(bool reduced);
