@@ -225,6 +225,31 @@ TEST(DryingStall, ADryGranuleThatHasSettledEndsThoughTheFilmsStillDry) {
     EXPECT_TRUE(plain.stalled());
 }
 
+// When a granule counts as done for the settled-size end (the fractions of the drop's liquid
+// of the drag study's 10σ0 runs at t = 1 s: 8.5 % left, all but 6·10⁻⁷ of it in the wall
+// cells, 0.8 % within a cell of the granule).
+TEST(DryingStall, AGranuleIsDoneWhenDryOrWhenOnlyWallFilmsAreLeft) {
+    const double end = 1e-3;
+    // Wet by the wall film it met: not dry, but only wall films are left.
+    GranuleEnd e = granuleEnd(0.008, 0.97, 0.0848, 0.0848 - 6e-7, end, true, true);
+    EXPECT_FALSE(e.dry);
+    EXPECT_TRUE(e.onWalls && e.any());
+    EXPECT_FALSE(granuleEnd(0.008, 0.97, 0.0848, 0.0848 - 6e-7, end, true, false).any());
+    // Liquid left away from the walls (in the granule or in a drop elsewhere): not done, though
+    // the granule itself may be dry.
+    EXPECT_FALSE(granuleEnd(0.008, 0.97, 0.0848, 0.0838, end, true, true).any());
+    e = granuleEnd(2e-4, 0.97, 0.05, 0.03, end, true, true);
+    EXPECT_TRUE(e.dry && !e.onWalls);
+    EXPECT_FALSE(granuleEnd(2e-4, 0.97, 0.05, 0.03, end, false, true).any());
+    // Both at once (a dry granule away from the films), each by its own switch.
+    e = granuleEnd(0.0, 0.97, 0.02, 0.02, end, true, true);
+    EXPECT_TRUE(e.dry && e.onWalls);
+    // No granule yet (the largest cluster under half of the particles): never done.
+    EXPECT_FALSE(granuleEnd(0.0, 0.4, 0.02, 0.02, end, true, true).any());
+    // Twice end_liquid_fraction away from the walls is not done.
+    EXPECT_FALSE(granuleEnd(1.0, 0.97, 0.5, 0.498, end, true, true).any());
+}
+
 TEST(DryingStall, WithNoLiquidLossOnlyADrySettledGranuleStalls) {
     // The short windows' check of a dry granule (drying.dry_granule_window): a loss limit of 0
     // judges no liquid. A drop at rest that loses nothing, or gains a little by round-off,

@@ -99,6 +99,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const double endTime = c.real("simulation.end_time");
     const double endLiquid = c.real("drying.end_liquid_fraction");
     const bool endWhenGranuleDry = c.boolean("drying.end_when_granule_dry");
+    const bool endOnWalls = c.boolean("drying.end_when_liquid_on_walls");
     const double outEvery = c.real("output.interval");
     const double histEvery = c.real("output.history_interval");
     const bool vtk = c.boolean("output.vtk");
@@ -133,7 +134,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     DryingStallLimits dryLimits;
     {
         const double w = c.real("drying.dry_granule_window"); // 0, or 0.01 to 10
-        if (stall.enabled() && endWhenGranuleDry && w > 0) {
+        if (stall.enabled() && (endWhenGranuleDry || endOnWalls) && w > 0) {
             dryLimits.window = w * dryingTime;
             dryLimits.liquidLoss = 0;
             dryLimits.shrinkage = stallLimits.shrinkage;
@@ -142,6 +143,11 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     }
     DryingStall dryCheck(dryLimits);
     auto stalled = [&] { return stall.stalled() || dryCheck.stalled(); };
+    // Whether the granule is done (dry, or only wall films left) by the switches on now.
+    auto granuleDone = [&](const DryingRun::Granule& g) {
+        return granuleEnd(g.liquidAtGranule, g.share, run.liquidLeft(), run.liquidOnWalls(),
+                          endLiquid, endWhenGranuleDry, endOnWalls);
+    };
 
     ParticleSnapshots snaps(o.outputDir);
     PvdSeries fluidSeries(o.outputDir / "fluid.pvd");
@@ -266,12 +272,17 @@ int runDryingCase(const Case& c, const RunOptions& o) {
             restoreCheck(stall, "run.stall",
                          "the stall limits changed: the drying is judged by them at the next "
                          "check");
-            if (!endWhenGranuleDry) stall.forgetDryGranule();
         }
         if (dryCheck.enabled())
             restoreCheck(dryCheck, "run.dry_check",
                          "drying.stall_shrinkage changed: the dry granule is judged by it at the "
                          "next short window's end");
+        // A run that ended on its granule ends again at once only if the switches on now
+        // still end it there (the state is the one it ended in).
+        if (!granuleDone(run.granule()).any()) {
+            stall.forgetDryGranule();
+            dryCheck.forgetDryGranule();
+        }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
         fmt::print("restarted from {} at t = {:.6e} s\n", checkpointFile.string(), fluid.time());
@@ -535,10 +546,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         std::optional<DryingRun::Granule> rowGranule;
         if (onHistoryTime && stall.enabled()) {
             rowGranule = run.granule();
-            // A dry granule: none of the liquid within a cell of it, once it is the granule
-            // (a few particles in contact early on, or strays dry on a wall, are not).
-            const bool granuleDry = endWhenGranuleDry && rowGranule->liquidAtGranule < endLiquid &&
-                                    rowGranule->share >= 0.5;
+            const bool granuleDry = granuleDone(*rowGranule).any();
             for (DryingStall* judge : {&stall, &dryCheck}) {
                 if (!judge->enabled()) continue;
                 if (judge->due(fluid.time()))
@@ -585,6 +593,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // (coupling/drying_stall.hpp); or between the span's ends.
     // The check that ended the run (the stall window's, where both did).
     const DryingStall& ender = stall.stalled() ? stall : dryCheck;
+    // Ended on its granule: dry, or wet only by the films on the walls it met.
+    const bool endedOnGranule = ender.dryGranule() && !dry();
+    const bool granuleWasDry = endedOnGranule && granuleDone(run.granule()).dry;
     auto movedText = [&] {
         const double limit = ender.limits().shrinkage;
         if (!(ender.fittedRows() > 0))
@@ -596,7 +607,18 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                            ender.shrinkageFraction(), ender.fittedRows(), ender.standardError(),
                            limit);
     };
-    if (ender.dryGranule() && !dry()) {
+    if (endedOnGranule && !granuleWasDry) {
+        fmt::print("only films on the walls are left and the granule has settled: over the last "
+                   "{:.4g} s its radius of gyration {}, and less than drying.end_liquid_fraction "
+                   "= {:g} of the drop's liquid lies outside the cells along the box's walls. "
+                   "{:.2f} % of the drop's liquid is left there, {:.2f} % of it within a cell of "
+                   "the granule where the granule meets a wall; it lost {:.3g} of itself over that "
+                   "span. Flat films dry slowly under the paper's evaporation (MODEL.md eq. 12). "
+                   "The granule is measured as it stands; granula run {}/case.toml --restart "
+                   "--set drying.end_when_liquid_on_walls=false goes on.\n",
+                   ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * atGranule,
+                   ender.lossFraction(), o.outputDir.string());
+    } else if (endedOnGranule) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
                    "{}, and less "
@@ -625,7 +647,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()       ? "dry"
-               : stalled() ? (ender.dryGranule() ? "stalled (the granule dry)" : "stalled")
+               : stalled() ? (granuleWasDry    ? "stalled (the granule dry)"
+                              : endedOnGranule ? "stalled (only wall films left)"
+                                               : "stalled")
                            : "end time reached",
                fluid.time(), fluid.steps(), dem.steps(), formatDuration(wall),
                o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
@@ -651,9 +675,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         RunFacts{fluid.time(), wall, run.liquidLeft(), dry(), boxOf(c),
                  stall.enabled() ? std::optional<bool>(stalled() && !dry()) : std::nullopt,
                  run.liquidOnWalls(), atGranule,
-                 stall.enabled() && endWhenGranuleDry
-                     ? std::optional<bool>(ender.dryGranule() && !dry())
-                     : std::nullopt});
+                 stall.enabled() && endWhenGranuleDry ? std::optional<bool>(granuleWasDry)
+                                                      : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

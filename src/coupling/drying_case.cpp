@@ -17,8 +17,16 @@ void declareDryingKeys(Schema& s) {
               "granule holding half of the particles) and its size settled, though films on the "
               "walls still dry")
         .defaultsTo(true);
+    s.boolean("drying.end_when_liquid_on_walls",
+              "with the stall check on, the run also ends at a window's end where all the liquid "
+              "left lies in the cells along the box's walls (less than "
+              "drying.end_liquid_fraction of the drop's liquid elsewhere, the granule holding "
+              "half of the particles) and the granule's size settled, though those films still "
+              "dry slowly")
+        .defaultsTo(true);
     s.real("drying.dry_granule_window", "",
-           "with drying.end_when_granule_dry, the dry granule's size is also judged over "
+           "with drying.end_when_granule_dry or drying.end_when_liquid_on_walls, the "
+           "granule's size is also judged over "
            "windows of this fraction of the d2-law drying time, shorter than the stall "
            "window's (0: only at the stall window's ends; a shorter window judges nothing)")
         .range(0.01, 10.0)

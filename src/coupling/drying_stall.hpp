@@ -42,6 +42,31 @@ struct DryingStallLimits {
     bool fitOnly = false;
 };
 
+// Whether the granule is done drying in the sense that lets a run end once its size has
+// settled (DryingStall::check's `granuleDry`), the liquid elsewhere still going. All in
+// fractions of the drop's liquid; `share`: of the particles in the granule (the largest
+// contact cluster), which must hold half of them (a few particles in contact early on, or
+// strays dry on a wall, are no granule).
+// - dry (`endWhenDry`): less than `endLiquid` lies within a cell of it;
+// - only wall films left (`endOnWalls`): less than `endLiquid` lies outside the cells along the
+//   box's walls. Flat films there dry slowly under eq. 12, and a granule that met the wall
+//   keeps some of that film around it: the drag study's 10σ0 runs kept 0.8 % of the drop's
+//   liquid within a cell of their granules, which had not moved for 0.3 s, while the 8.5 % on
+//   the walls dried by a fifth each tenth of a second.
+struct GranuleEnd {
+    bool dry = false, onWalls = false;
+    bool any() const { return dry || onWalls; }
+};
+inline GranuleEnd granuleEnd(double liquidAtGranule, double share, double liquidLeft,
+                             double liquidOnWalls, double endLiquid, bool endWhenDry,
+                             bool endOnWalls) {
+    GranuleEnd e;
+    if (!(share >= 0.5)) return e;
+    e.dry = endWhenDry && liquidAtGranule < endLiquid;
+    e.onWalls = endOnWalls && liquidLeft - liquidOnWalls < endLiquid;
+    return e;
+}
+
 // The smallest fraction of its liquid a drop drying by the d²-law loses over a window of
 // `window` drying times (at its start): 1 − (1 − w)^(3/2).
 inline double d2LawLeastLoss(double window) {
