@@ -611,8 +611,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         fmt::print("only films on the walls are left and the granule has settled: over the last "
                    "{:.4g} s its radius of gyration {}, and less than drying.end_liquid_fraction "
                    "= {:g} of the drop's liquid lies outside the cells along the box's walls. "
-                   "{:.2f} % of the drop's liquid is left there, {:.2f} % of it within a cell of "
-                   "the granule where the granule meets a wall; it lost {:.3g} of itself over that "
+                   "{:.2f} % of the drop's liquid is left there, {:.2f} % of the drop's within a "
+                   "cell of the granule, where it meets a wall; it lost {:.3g} of itself over that "
                    "span. Flat films dry slowly under the paper's evaporation (MODEL.md eq. 12). "
                    "The granule is measured as it stands; granula run {}/case.toml --restart "
                    "--set drying.end_when_liquid_on_walls=false goes on.\n",
