@@ -7,5 +7,5 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ./build/granula run cases/spray_drying_quick.toml -o runs/spray_drying_quick
 echo "granule: runs/spray_drying_quick/cross_section.png and granule.json; open particles.pvd"
-echo "and fluid.pvd there in ParaView. The paper's base case (about 20 minutes on 2 idle cores):"
+echo "and fluid.pvd there in ParaView. The paper's base case (12 to 18 minutes on 2 idle cores, docs/BENCHMARKS.md):"
 echo "  ./build/granula run cases/spray_drying.toml"
