@@ -811,7 +811,7 @@ TEST(CapillaryPinning, ReducedRunsPinAtRCosThetaOrLeaveAsThe1DReferenceSays) {
     }
 }
 
-TEST(CapillaryValidations, ReducedCommandsWriteTheirTablesAndPassForAnalyticAndPlic) {
+TEST(CapillaryValidations, ReducedCommandsWriteTheirTablesAndPassForEverySurfaceMode) {
     const auto dir = std::filesystem::temp_directory_path() / "granula_test_capillary";
     std::filesystem::create_directories(dir);
     ValidationOptions o{dir, true};

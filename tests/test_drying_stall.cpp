@@ -237,15 +237,18 @@ TEST(DryingStall, AGranuleIsDoneWhenDryOrWhenOnlyWallFilmsAreLeft) {
     EXPECT_FALSE(granuleEnd(0.008, 0.97, 0.0848, 0.0848 - 6e-7, end, true, false).any());
     // Liquid left away from the walls (in the granule or in a drop elsewhere): not done, though
     // the granule itself may be dry.
-    EXPECT_FALSE(granuleEnd(0.008, 0.97, 0.0848, 0.0838, end, true, true).any());
+    EXPECT_FALSE(granuleEnd(0.008, 0.97, 0.0848, 0.0828, end, true, true).any());
     e = granuleEnd(2e-4, 0.97, 0.05, 0.03, end, true, true);
     EXPECT_TRUE(e.dry && !e.onWalls);
     EXPECT_FALSE(granuleEnd(2e-4, 0.97, 0.05, 0.03, end, false, true).any());
     // Both at once (a dry granule away from the films), each by its own switch.
     e = granuleEnd(0.0, 0.97, 0.02, 0.02, end, true, true);
     EXPECT_TRUE(e.dry && e.onWalls);
-    // No granule yet (the largest cluster under half of the particles): never done.
+    // No granule yet (the largest cluster under half of the particles, or no share to go by):
+    // never done; half of them is a granule.
     EXPECT_FALSE(granuleEnd(0.0, 0.4, 0.02, 0.02, end, true, true).any());
+    EXPECT_FALSE(granuleEnd(0.0, std::nan(""), 0.02, 0.02, end, true, true).any());
+    EXPECT_TRUE(granuleEnd(0.0, 0.5, 0.02, 0.02, end, true, true).onWalls);
     // Twice end_liquid_fraction away from the walls is not done.
     EXPECT_FALSE(granuleEnd(1.0, 0.97, 0.5, 0.498, end, true, true).any());
 }

@@ -126,11 +126,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         }
     }
     DryingStall stall(stallLimits);
-    // A dry granule is judged over shorter windows as well. With no liquid on it only the
-    // flow still moves it, and the films a drop left on the walls, flat as they are, dry
-    // slowly or not at all (MODEL.md eq. 12): the base case's granule had dried at 0.37 s,
-    // its size settled by 0.41 s, and the stall window's end at 0.62 s waited for 2 % of the
-    // liquid on a wall. The liquid is not judged there (a loss of 0), only the granule.
+    // A dry granule (or one that only wall films still wet) is judged over shorter windows as
+    // well. With no liquid on it only the flow still moves it, and the films a drop left on the
+    // walls, flat as they are, dry slowly or not at all (MODEL.md eq. 12): the base case's
+    // granule had dried at 0.37 s, its size settled by 0.41 s, and the stall window's end at
+    // 0.62 s waited for 2 % of the liquid on a wall. The liquid is not judged there (a loss of
+    // 0), only the granule.
     DryingStallLimits dryLimits;
     {
         const double w = c.real("drying.dry_granule_window"); // 0, or 0.01 to 10
@@ -595,7 +596,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const DryingStall& ender = stall.stalled() ? stall : dryCheck;
     // Ended on its granule: dry, or wet only by the films on the walls it met.
     const bool endedOnGranule = ender.dryGranule() && !dry();
-    const bool granuleWasDry = endedOnGranule && granuleDone(run.granule()).dry;
+    const GranuleEnd done = granuleDone(run.granule());
+    const bool granuleWasDry = endedOnGranule && done.dry;
     auto movedText = [&] {
         const double limit = ender.limits().shrinkage;
         if (!(ender.fittedRows() > 0))
@@ -611,13 +613,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         fmt::print("only films on the walls are left and the granule has settled: over the last "
                    "{:.4g} s its radius of gyration {}, and less than drying.end_liquid_fraction "
                    "= {:g} of the drop's liquid lies outside the cells along the box's walls. "
-                   "{:.2f} % of the drop's liquid is left there, {:.2f} % of the drop's within a "
-                   "cell of the granule, where it meets a wall; it lost {:.3g} of itself over that "
+                   "{:.2f} % of the drop's liquid is left, {:.2f} % of the drop's in those cells "
+                   "and {:.2f} % within a cell of the granule; it lost {:.3g} of itself over that "
                    "span. Flat films dry slowly under the paper's evaporation (MODEL.md eq. 12). "
                    "The granule is measured as it stands; granula run {}/case.toml --restart "
                    "--set drying.end_when_liquid_on_walls=false goes on.\n",
-                   ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * atGranule,
-                   ender.lossFraction(), o.outputDir.string());
+                   ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(),
+                   100 * run.liquidOnWalls(), 100 * atGranule, ender.lossFraction(),
+                   o.outputDir.string());
     } else if (endedOnGranule) {
         const double onWalls = run.liquidLeft() > 0 ? run.liquidOnWalls() / run.liquidLeft() : 0.0;
         fmt::print("the granule is dry and settled: over the last {:.4g} s its radius of gyration "
@@ -626,10 +629,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                    "cell of it. {:.2f} % of the drop's liquid is left, {:.0f} % of that in the "
                    "cells along the box's walls{}; it lost {:.3g} of itself over that span. The "
                    "granule is measured as it stands; granula run {}/case.toml --restart --set "
-                   "drying.end_when_granule_dry=false goes on.\n",
+                   "drying.end_when_granule_dry=false{} goes on.\n",
                    ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(), 100 * onWalls,
                    onWalls >= 0.5 ? ", films where the drop met them" : "", ender.lossFraction(),
-                   o.outputDir.string());
+                   o.outputDir.string(),
+                   // Only wall films left too: that end holds the run as well.
+                   done.onWalls ? " --set drying.end_when_liquid_on_walls=false" : "");
     } else if (ender.stalled() && !dry())
         fmt::print(
             "drying stalled: over the last {:.4g} s the liquid left ({:.2f} % of the "
