@@ -202,26 +202,26 @@ TEST(DryingStall, ADryGranuleThatHasSettledEndsThoughTheFilmsStillDry) {
     EXPECT_FALSE(s.check(w, films(w), 2e-4 * (1 + 1e-3), true));          // still settling
     EXPECT_FALSE(s.check(2 * w, films(2 * w), 2e-4 * (1 + 1e-3), false)); // not dry
     ASSERT_TRUE(s.check(3 * w, films(3 * w), 2e-4 * (1 + 1e-3 + 1e-5), true));
-    EXPECT_TRUE(s.dryGranule());
+    EXPECT_TRUE(s.endedOnGranule());
     EXPECT_NEAR(s.lossFraction(), 0.2, 1e-12);
     // The slow tail of the stall itself is not a dry granule's end, dry flag or not.
     DryingStall slow(kDefault);
     slow.check(0.0, 0.05, 2e-4, true);
     EXPECT_TRUE(slow.check(w, 0.048, 2e-4, true));
-    EXPECT_FALSE(slow.dryGranule());
+    EXPECT_FALSE(slow.endedOnGranule());
     // The state says 2 for a dry granule's end; restored, it ends at once, until forgotten.
     const auto state = s.state();
     EXPECT_EQ(state[8], 2.0);
     DryingStall again(kDefault);
     ASSERT_EQ(again.restore(state), DryingStall::Restored::Exactly);
-    EXPECT_TRUE(again.stalled() && again.dryGranule());
-    again.forgetDryGranule();
+    EXPECT_TRUE(again.stalled() && again.endedOnGranule());
+    again.forgetGranuleEnd();
     EXPECT_FALSE(again.stalled());
     EXPECT_FALSE(again.check(4 * w, films(4 * w), 2e-4 * (1 + 1e-3 + 1e-5), false));
     // A stalled state restored: forgetting the dry granule leaves a plain stall alone.
     DryingStall plain(kDefault);
     ASSERT_EQ(plain.restore(slow.state()), DryingStall::Restored::Exactly);
-    plain.forgetDryGranule();
+    plain.forgetGranuleEnd();
     EXPECT_TRUE(plain.stalled());
 }
 
@@ -269,7 +269,7 @@ TEST(DryingStall, WithNoLiquidLossOnlyADrySettledGranuleStalls) {
     dry.check(0.0, 0.06, 2e-4, true);
     EXPECT_FALSE(dry.check(w, 0.03, 2e-4 * (1 + 1e-3), true)); // still settling
     ASSERT_TRUE(dry.check(2 * w, 0.015, 2e-4 * (1 + 1e-3 + 1e-5), true));
-    EXPECT_TRUE(dry.dryGranule());
+    EXPECT_TRUE(dry.endedOnGranule());
     EXPECT_NEAR(dry.lossFraction(), 0.5, 1e-12);
     // Its windows end at multiples of its own length.
     EXPECT_EQ(DryingStall(dryOnly).windowEndsUpTo(3 * w + 1e-9).size(), 4u);

@@ -281,8 +281,8 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         // A run that ended on its granule ends again at once only if the switches on now
         // still end it there (the state is the one it ended in).
         if (!granuleDone(run.granule()).any()) {
-            stall.forgetDryGranule();
-            dryCheck.forgetDryGranule();
+            stall.forgetGranuleEnd();
+            dryCheck.forgetGranuleEnd();
         }
         fluidSnapshots = int(fluidSeries.resume(fluid.time()));
         snaps.resume(fluid.time());
@@ -547,12 +547,12 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         std::optional<DryingRun::Granule> rowGranule;
         if (onHistoryTime && stall.enabled()) {
             rowGranule = run.granule();
-            const bool granuleDry = granuleDone(*rowGranule).any();
+            const bool finished = granuleDone(*rowGranule).any();
             for (DryingStall* judge : {&stall, &dryCheck}) {
                 if (!judge->enabled()) continue;
                 if (judge->due(fluid.time()))
                     judge->check(fluid.time(), run.liquidLeft(), rowGranule->radiusOfGyration,
-                                 granuleDry);
+                                 finished);
                 else
                     judge->sample(fluid.time(), rowGranule->radiusOfGyration);
             }
@@ -595,7 +595,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     // The check that ended the run (the stall window's, where both did).
     const DryingStall& ender = stall.stalled() ? stall : dryCheck;
     // Ended on its granule: dry, or wet only by the films on the walls it met.
-    const bool endedOnGranule = ender.dryGranule() && !dry();
+    const bool endedOnGranule = ender.endedOnGranule() && !dry();
     const GranuleEnd done = granuleDone(run.granule());
     const bool granuleWasDry = endedOnGranule && done.dry;
     auto movedText = [&] {

@@ -35,15 +35,15 @@ struct DryingStallLimits {
     double window = 0;       // s of simulated time; 0: never stalls
     double liquidLoss = 0.1; // stalled when less than this fraction of the liquid left goes ...
     double shrinkage = 1e-4; // ... and the granule's radius of gyration moves less than this
-    // (A liquid loss of 0: the liquid is not judged, and only a dry granule that has settled
-    // stalls: the check over short windows that ends a run whose granule has dried.)
+    // (A liquid loss of 0: the liquid is not judged, and only a done granule (granuleEnd) that
+    // has settled stalls: the check over short windows that ends a run on its granule.)
     // Settled only along a line fitted through at least kLeastRows rows: a short window's two
     // ends alone are too little to go by.
     bool fitOnly = false;
 };
 
 // Whether the granule is done drying in the sense that lets a run end once its size has
-// settled (DryingStall::check's `granuleDry`), the liquid elsewhere still going. All in
+// settled (DryingStall::check's `granuleDone`), the liquid elsewhere still going. All in
 // fractions of the drop's liquid; `share`: of the particles in the granule (the largest
 // contact cluster), which must hold half of them (a few particles in contact early on, or
 // strays dry on a wall, are no granule).
@@ -102,10 +102,10 @@ class DryingStall {
     }
     // At the end of a window (and once at the start of the run, for the first window's
     // start): has the run stalled since the last check? Then the next window starts at t.
-    // `granuleDry`: no liquid wets the granule any more (DryingRun::granule); the
-    // run then ends once its size has settled, however fast the liquid elsewhere goes.
+    // `granuleDone`: the granule is dry, or only wall films are left (granuleEnd); the run
+    // then ends once its size has settled, however fast the liquid elsewhere goes.
     // The window's end is its last row: call it instead of `sample` there.
-    bool check(double t, double liquidLeft, double granuleSize, bool granuleDry = false) {
+    bool check(double t, double liquidLeft, double granuleSize, bool granuleDone = false) {
         if (!enabled()) return false;
         sample(t, granuleSize);
         // A size of nothing (a "cluster" of one particle) or not a number settles nothing.
@@ -119,8 +119,8 @@ class DryingStall {
             judged && (line || !limits_.fitOnly) && change + 2.0 * error < limits_.shrinkage;
         const bool slow = limits_.liquidLoss > 0 && hasReference_ &&
                           refLiquid_ - liquidLeft < limits_.liquidLoss * refLiquid_;
-        stalled_ = settled && (slow || granuleDry);
-        dryGranule_ = stalled_ && !slow;
+        stalled_ = settled && (slow || granuleDone);
+        granuleEnd_ = stalled_ && !slow;
         if (stalled_) {
             lossFraction_ = (refLiquid_ - liquidLeft) / refLiquid_;
             shrinkageFraction_ = change;
@@ -134,12 +134,13 @@ class DryingStall {
         return stalled_;
     }
     bool stalled() const { return stalled_; }
-    // It ended because its granule was dry and settled, the liquid elsewhere still going.
-    bool dryGranule() const { return dryGranule_; }
-    // A restart that no longer ends on a dry granule (the check for it switched off): the
-    // next check judges the next window.
-    void forgetDryGranule() {
-        if (dryGranule_) stalled_ = dryGranule_ = false;
+    // It ended because its granule was done (granuleEnd) and settled, the liquid elsewhere
+    // still going.
+    bool endedOnGranule() const { return granuleEnd_; }
+    // A restart whose granule no longer counts as done (the switch for its end turned off):
+    // the next check judges the next window.
+    void forgetGranuleEnd() {
+        if (granuleEnd_) stalled_ = granuleEnd_ = false;
     }
     // Over the span that stalled (the time between its two checks):
     double lossFraction() const { return lossFraction_; }
@@ -153,10 +154,10 @@ class DryingStall {
 
     // What the size is, in the state: 1, the granule's radius of gyration. (A state of 12
     // numbers, without it, was of the particles' mean distance to their centre: a restart from
-    // it takes its reference again.) Whether it stalled is 1, or 2 where it ended on a dry
-    // granule. After those 13, the window's fit so far (rows, means, co-moments) and, of a
-    // stall, its standard error and fitted rows; a state of 13 numbers has none: the caller
-    // gives the window's rows again (restartFit).
+    // it takes its reference again.) Whether it stalled is 1, or 2 where it ended on its
+    // granule (dry, or only wall films left). After those 13, the window's fit so far (rows, means,
+    // co-moments) and, of a stall, its standard error and fitted rows; a state of 13 numbers has
+    // none: the caller gives the window's rows again (restartFit).
     static constexpr double kSizeMeasure = 1;
     // The state a checkpoint keeps, as numbers: the limits it ran with, the next check, what
     // the run was at the last one, and whether (and by how much) it has stalled. A stalled run
@@ -170,7 +171,7 @@ class DryingStall {
                 refLiquid_,
                 refSize_,
                 hasReference_ ? 1. : 0.,
-                stalled_ ? (dryGranule_ ? 2. : 1.) : 0.,
+                stalled_ ? (granuleEnd_ ? 2. : 1.) : 0.,
                 lossFraction_,
                 shrinkageFraction_,
                 span_,
@@ -204,7 +205,7 @@ class DryingStall {
         }
         const bool same = s[1] == limits_.liquidLoss && s[2] == limits_.shrinkage;
         stalled_ = same && s[8] != 0;
-        dryGranule_ = stalled_ && s[8] == 2;
+        granuleEnd_ = stalled_ && s[8] == 2;
         lossFraction_ = s[9], shrinkageFraction_ = s[10], span_ = s[11];
         return same ? Restored::Exactly : Restored::NewLimits;
     }
@@ -231,14 +232,14 @@ class DryingStall {
     // Then restartFit with the rows after refTime.
     void restoreFromHistory(double nextCheck, double refTime, double refLiquid, double refSize) {
         nextCheck_ = nextCheck, refTime_ = refTime, refLiquid_ = refLiquid;
-        refSize_ = refSize, hasReference_ = true, stalled_ = dryGranule_ = false;
+        refSize_ = refSize, hasReference_ = true, stalled_ = granuleEnd_ = false;
         startFit();
         hasFit_ = false;
     }
     // A restart with no reference to go by: the next check takes it, and the window after that
     // is the first judged. (A reference taken at the restart would judge a window cut short.)
     void restoreWithoutReference(double nextCheck) {
-        nextCheck_ = nextCheck, hasReference_ = false, stalled_ = dryGranule_ = false;
+        nextCheck_ = nextCheck, hasReference_ = false, stalled_ = granuleEnd_ = false;
         startFit();
         hasFit_ = true; // nothing to give: the first check takes the reference
     }
@@ -271,7 +272,7 @@ class DryingStall {
     DryingStallLimits limits_;
     double nextCheck_ = 0;
     double refTime_ = 0, refLiquid_ = 0, refSize_ = 0;
-    bool hasReference_ = false, stalled_ = false, dryGranule_ = false;
+    bool hasReference_ = false, stalled_ = false, granuleEnd_ = false;
     double lossFraction_ = 0, shrinkageFraction_ = 0, span_ = 0;
     Fit fit_;
     double standardError_ = 0, fittedRows_ = 0;
