@@ -39,6 +39,8 @@ GranuleMeasures writeGranuleReport(const std::filesystem::path& dir, const std::
         if (facts.stalled) j << fmt::format("  \"stalled\": {},\n", *facts.stalled ? 1 : 0);
         if (facts.granuleDry)
             j << fmt::format("  \"granule_dry\": {},\n", *facts.granuleDry ? 1 : 0);
+        if (facts.wallFilmsLeft)
+            j << fmt::format("  \"wall_films_left\": {},\n", *facts.wallFilmsLeft ? 1 : 0);
         if (facts.liquidAtGranule)
             j << fmt::format("  \"liquid_at_granule\": {:.6g},\n", *facts.liquidAtGranule);
         if (facts.box && m.granule) {

@@ -21,6 +21,8 @@ struct RunFacts {
     std::optional<double> liquidAtGranule; // of liquidLeft, the part still wetting the granule
     // Stalled because the granule was dry and settled, with liquid still drying elsewhere.
     std::optional<bool> granuleDry;
+    // Stalled because only films on the walls were left and the granule had settled.
+    std::optional<bool> wallFilmsLeft;
 };
 
 // A granule within a tenth of a particle radius of a side of its box has met it: its shape may

@@ -249,6 +249,9 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
         if (const auto gd = number("granule_dry"), t = number("simulated_time");
             gd && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
             facts.granuleDry = *gd != 0.0;
+        if (const auto wf = number("wall_films_left"), t = number("simulated_time");
+            wf && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
+            facts.wallFilmsLeft = *wf != 0.0;
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -237,7 +237,7 @@ int runDemCase(const Case& c, const RunOptions& o) {
     const auto g = writeGranuleReport(o.outputDir, dem.particles().position, dem.particles().radius,
                                       RunFacts{dem.time(), wallBefore + wall, std::nullopt,
                                                std::nullopt, boxOf(c), std::nullopt, std::nullopt,
-                                               std::nullopt, std::nullopt});
+                                               std::nullopt, std::nullopt, std::nullopt});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), outer radius "
                "{:.4g} m\n",
                g.granule, g.strays, g.packingDensityHull, g.outerRadius);

@@ -681,7 +681,10 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                  stall.enabled() ? std::optional<bool>(stalled() && !dry()) : std::nullopt,
                  run.liquidOnWalls(), atGranule,
                  stall.enabled() && endWhenGranuleDry ? std::optional<bool>(granuleWasDry)
-                                                      : std::nullopt});
+                                                      : std::nullopt,
+                 stall.enabled() && endOnWalls
+                     ? std::optional<bool>(endedOnGranule && !granuleWasDry)
+                     : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "

@@ -287,8 +287,12 @@ int collectStudy(const Study& st, const std::filesystem::path& dir) {
         const auto touch = r.find("touches_box");
         std::string s = notDryYet(r) ? "not dry" : "done";
         if (stalled(r)) {
-            // Ended on a dry, settled granule while films on the walls were still drying.
-            s = flag(r, "granule_dry", "1") ? "stalled, the granule dry and settled," : "stalled";
+            // Ended on a settled granule, dry, or wet only by the films on the walls, while
+            // those films were still drying: not the slow stall of a wet granule.
+            s = flag(r, "granule_dry", "1")       ? "stalled, the granule dry and settled,"
+                : flag(r, "wall_films_left", "1") ? "stalled, only wall films left and the "
+                                                    "granule settled,"
+                                                  : "stalled";
             if (const auto left = r.find("liquid_left"); left != r.end()) try {
                     const double l = std::stod(left->second);
                     s += fmt::format(" with {:.2g} % of its liquid left", 100 * l);

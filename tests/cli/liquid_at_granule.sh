@@ -136,4 +136,20 @@ TOML
 "$granula" sweep "$out/study.toml" -o "$out/s" --threads 1 > /dev/null
 grep -q "| stalled, the granule dry and settled, with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
   { cat "$out/s/REPORT.md"; exit 1; }
+grep -q '"wall_films_left": 0,' "$out/d/granule.json"
+# A run that ended on wall films (granule.json's wall_films_left, as the drag study's 10 sigma0
+# runs did) is told apart from a slow stall in the report; no small case leaves liquid only on
+# a wall, so the collect step reads this run's record so marked.
+run=$(cd "$out/s" && ls -d */ | head -1)
+sed -i -e 's/"granule_dry": 1,/"granule_dry": 0,/' -e 's/"wall_films_left": 0,/"wall_films_left": 1,/' "$out/s/$run/granule.json"
+"$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
+grep -q "| stalled, only wall films left and the granule settled, with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
+  { cat "$out/s/REPORT.md"; exit 1; }
+# analyze of the last snapshot keeps what the run recorded.
+"$granula" analyze "$out/s/$run" > /dev/null 2>&1
+grep -q '"wall_films_left": 1,' "$out/s/$run/granule.json" || { cat "$out/s/$run/granule.json"; exit 1; }
+sed -i '/"wall_films_left"/d' "$out/s/$run/granule.json"
+"$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
+grep -q "| stalled with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
+  { cat "$out/s/REPORT.md"; exit 1; }
 echo "liquid at granule ok"
