@@ -204,7 +204,7 @@ TEST(Evaporation, ThreadedSinkGivesTheSerialSweepsBits) {
     omp_set_num_threads(threadsBefore);
 }
 
-TEST(FluidOscillatingDrop, ReducedFrequencyMatchesLamb) {
+TEST(FluidOscillatingDrop, ReducedFrequencyAndDampingMatchLamb) {
     expectAllPass(validateOscillatingDrop({scratch("granula_test_oscillating"), true}));
 }
 

@@ -23,12 +23,14 @@ namespace granula {
 std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
     std::vector<Check> checks;
     // R in cells; the box leaves 1/3 R of gas to the walls (ρ_g/ρ_l = 1e-3: the confinement
-    // changes ω by ~(ρ_g/ρ_l)(R/wall)^5, negligible). R = 20: the damping needs it. At R = 8
-    // the oscillation grows, at 12 it damps at a third of Lamb's rate, at 16 within 7 to 20 %
-    // depending on where the drop sits in its cell, at 20 within 2 to 7 % (docs/VALIDATION.md).
-    const int Rc = o.reduced ? 8 : 20;
-    const int n = o.reduced ? 22 : 54;
-    const double R = 0.5e-3, dx = R / Rc, eps = 0.05, periods = o.reduced ? 1.2 : 3.6;
+    // changes ω by ~(ρ_g/ρ_l)(R/wall)^5, negligible). The damping needs R = 16 at least: at
+    // R = 8 the oscillation grows, at 12 it damps at a third of Lamb's rate, at 16 within 7 to
+    // 20 % depending on where the drop sits in its cell (on a vertex, an even box: the better),
+    // at 20 within 2 to 7 % (docs/VALIDATION.md). The reduced run: R = 16 on a vertex, over
+    // 1.6 periods (three half swings).
+    const int Rc = o.reduced ? 16 : 20;
+    const int n = o.reduced ? 42 : 54;
+    const double R = 0.5e-3, dx = R / Rc, eps = 0.05, periods = o.reduced ? 1.6 : 3.6;
     FluidProperties f;
     f.liquidDensity = 1000, f.gasDensity = 1.0;
     f.surfaceTension = 0.07;
@@ -151,10 +153,8 @@ std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
     checks.push_back(makeCheck("mode-2 frequency vs Lamb (rel.)", omegaMeasured / omega - 1,
                                o.reduced ? 0.05 : 0.03,
                                fmt::format("{:.5g} vs {:.5g} rad/s", omegaMeasured, omega)));
-    if (!o.reduced)
-        checks.push_back(makeCheck("damping rate vs 5 nu_l / R^2 (rel.)", gammaMeasured / gamma - 1,
-                                   0.15,
-                                   fmt::format("{:.4g} vs {:.4g} 1/s", gammaMeasured, gamma)));
+    checks.push_back(makeCheck("damping rate vs 5 nu_l / R^2 (rel.)", gammaMeasured / gamma - 1,
+                               0.15, fmt::format("{:.4g} vs {:.4g} 1/s", gammaMeasured, gamma)));
     plot("plot_series.py",
          {(o.outputDir / "oscillating_drop.csv").string(),
           (o.outputDir / "oscillating_drop.png").string(), "--x", "time", "--y", "moment", "--ref",
