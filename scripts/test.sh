@@ -18,7 +18,7 @@ cmake --build build-asan -j"$jobs" --target granula_tests
 # Leak checking is off: the MPI runtime under hypre keeps allocations alive until exit.
 # The oscillating drop's reduced run (800 fluid steps on 42^3 cells: its damping needs R = 16)
 # would take minutes under the sanitizers; the static drop and the other fluid tests run the
-# same solver there.
+# same solver there. GRANULA_ASAN_FILTER, where set, replaces this filter (exclusion included).
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ./build-asan/granula_tests --gtest_brief=1 \
   --gtest_filter="${GRANULA_ASAN_FILTER:-*:-FluidOscillatingDrop.ReducedFrequencyAndDampingMatchLamb}"

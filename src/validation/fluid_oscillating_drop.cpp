@@ -126,8 +126,10 @@ std::vector<Check> validateOscillatingDrop(const ValidationOptions& o) {
     csv.close();
     fmt::print("  R = {} cells, {} steps in {:.1f} s, {} extrema\n", Rc, s.steps(), wall,
                te.size());
-    if (te.size() < 2) {
-        checks.push_back(makeCheck("extrema found (>= 2)", 1.0, 0.0));
+    // Three half swings at least (the reduced run's 1.6 periods hold them wherever the
+    // frequency passes its check): fewer would fit the damping through two points.
+    if (te.size() < 3) {
+        checks.push_back(makeCheck("extrema found (>= 3)", 1.0, 0.0));
         return checks;
     }
     // Include t = 0 (the initial extremum): half periods between successive extrema.

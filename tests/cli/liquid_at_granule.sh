@@ -86,6 +86,7 @@ grep -q "^the granule is dry and settled: over the last 0.0001 s its radius of g
   { cat "$out/dlog.txt"; exit 1; }
 grep -q "^stalled (the granule dry) at t = 2.0000e-04 s" "$out/dlog.txt"
 grep -q '"stalled": 1,' "$out/d/granule.json" && grep -q '"granule_dry": 1,' "$out/d/granule.json"
+grep -q '"wall_films_left": 0,' "$out/d/granule.json"
 grep -q '"dry": 0,' "$out/d/granule.json"
 # The short windows' check is in the checkpoint: a run stopped at a window's end ends where the
 # run in one piece does, to the same rows; the ended run restarted ends at once.
@@ -136,18 +137,21 @@ TOML
 "$granula" sweep "$out/study.toml" -o "$out/s" --threads 1 > /dev/null
 grep -q "| stalled, the granule dry and settled, with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
   { cat "$out/s/REPORT.md"; exit 1; }
-grep -q '"wall_films_left": 0,' "$out/d/granule.json"
 # A run that ended on wall films (granule.json's wall_films_left, as the drag study's 10 sigma0
 # runs did) is told apart from a slow stall in the report; no small case leaves liquid only on
 # a wall, so the collect step reads this run's record so marked.
-run=$(cd "$out/s" && ls -d */ | head -1)
+runs=("$out"/s/*/granule.json)
+[ ${#runs[@]} = 1 ] || { echo "expected one run in the study: ${runs[*]}"; exit 1; }
+run=$(basename "$(dirname "${runs[0]}")")
 sed -i -e 's/"granule_dry": 1,/"granule_dry": 0,/' -e 's/"wall_films_left": 0,/"wall_films_left": 1,/' "$out/s/$run/granule.json"
 "$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
 grep -q "| stalled, only wall films left and the granule settled, with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
   { cat "$out/s/REPORT.md"; exit 1; }
-# analyze of the last snapshot keeps what the run recorded.
-"$granula" analyze "$out/s/$run" > /dev/null 2>&1
-grep -q '"wall_films_left": 1,' "$out/s/$run/granule.json" || { cat "$out/s/$run/granule.json"; exit 1; }
+# analyze of the last snapshot keeps what the run recorded (written elsewhere, so that the
+# run's own file cannot pass for it).
+"$granula" analyze "$out/s/$run" -o "$out/s_analyzed" > "$out/s_analyzed.txt" 2>&1 ||
+  { cat "$out/s_analyzed.txt"; exit 1; }
+grep -q '"wall_films_left": 1,' "$out/s_analyzed/granule.json" || { cat "$out/s_analyzed/granule.json"; exit 1; }
 sed -i '/"wall_films_left"/d' "$out/s/$run/granule.json"
 "$granula" sweep "$out/study.toml" -o "$out/s" --collect > /dev/null
 grep -q "| stalled with 71 % of its liquid left, 0 % of it on the box's walls |" "$out/s/REPORT.md" ||
