@@ -242,16 +242,17 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
             if (const auto d = number("dry")) facts.dry = *d != 0.0;
         if (facts.simulatedTime == 0)
             if (const auto t = number("simulated_time")) facts.simulatedTime = *t;
-        // Stalled holds for the state the run ended in: the last snapshot of that time.
-        if (const auto st = number("stalled"), t = number("simulated_time");
-            st && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
-            facts.stalled = *st != 0.0;
-        if (const auto gd = number("granule_dry"), t = number("simulated_time");
-            gd && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
-            facts.granuleDry = *gd != 0.0;
-        if (const auto wf = number("wall_films_left"), t = number("simulated_time");
-            wf && t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t))
-            facts.wallFilmsLeft = *wf != 0.0;
+        // How the run ended holds for the state it ended in: the last snapshot of that time.
+        const auto t = number("simulated_time");
+        if (t && std::abs(*t - facts.simulatedTime) <= 1e-5 * std::abs(*t)) {
+            auto flag = [&](const char* key) -> std::optional<bool> {
+                const auto v = number(key);
+                return v ? std::optional<bool>(*v != 0.0) : std::nullopt;
+            };
+            facts.stalled = flag("stalled");
+            facts.granuleDry = flag("granule_dry");
+            facts.wallFilmsLeft = flag("wall_films_left");
+        }
     }
     const auto m = writeGranuleReport(out, s.position, s.radius, facts);
     fmt::print("{}: {} particles, granule of {} ({} strays) at t = {:.6g} s\n", snapshot.string(),

@@ -598,6 +598,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const bool endedOnGranule = ender.endedOnGranule() && !dry();
     const GranuleEnd done = granuleDone(run.granule());
     const bool granuleWasDry = endedOnGranule && done.dry;
+    const bool onWallFilms = endedOnGranule && !granuleWasDry; // only wall films were left
     auto movedText = [&] {
         const double limit = ender.limits().shrinkage;
         if (!(ender.fittedRows() > 0))
@@ -609,7 +610,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                            ender.shrinkageFraction(), ender.fittedRows(), ender.standardError(),
                            limit);
     };
-    if (endedOnGranule && !granuleWasDry) {
+    if (onWallFilms) {
         fmt::print("only films on the walls are left and the granule has settled: over the last "
                    "{:.4g} s its radius of gyration {}, and less than drying.end_liquid_fraction "
                    "= {:g} of the drop's liquid lies outside the cells along the box's walls. "
@@ -652,9 +653,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     fmt::print("{} at t = {:.4e} s: {} fluid steps, {} DEM steps in {}{} ({:.3g} DEM "
                "particle-steps/s)\n",
                dry()       ? "dry"
-               : stalled() ? (granuleWasDry    ? "stalled (the granule dry)"
-                              : endedOnGranule ? "stalled (only wall films left)"
-                                               : "stalled")
+               : stalled() ? (granuleWasDry ? "stalled (the granule dry)"
+                              : onWallFilms ? "stalled (only wall films left)"
+                                            : "stalled")
                            : "end time reached",
                fluid.time(), fluid.steps(), dem.steps(), formatDuration(wall),
                o.restart ? fmt::format(", {} of them since the restart", formatDuration(session))
@@ -682,9 +683,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                  run.liquidOnWalls(), atGranule,
                  stall.enabled() && endWhenGranuleDry ? std::optional<bool>(granuleWasDry)
                                                       : std::nullopt,
-                 stall.enabled() && endOnWalls
-                     ? std::optional<bool>(endedOnGranule && !granuleWasDry)
-                     : std::nullopt});
+                 stall.enabled() && endOnWalls ? std::optional<bool>(onWallFilms) : std::nullopt});
     plot("plot_drying_curve.py",
          {(o.outputDir / "history.csv").string(), (o.outputDir / "drying_curve.png").string()});
     fmt::print("granule: {} particles ({} strays), packing density {:.4f} (hull), {:.4f} (sphere); "
