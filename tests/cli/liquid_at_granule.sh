@@ -123,6 +123,16 @@ if grep -q '"granule_dry"' "$out/doff/granule.json"; then echo "granule_dry with
   --set simulation.end_time=6e-4 > "$out/drelog.txt"
 grep -q "^end time reached at t = 6.0000e-04 s" "$out/drelog.txt" || { cat "$out/drelog.txt"; exit 1; }
 cmp "$out/d/history.csv" "$out/doff/history.csv" || { diff "$out/d/history.csv" "$out/doff/history.csv" | head; exit 1; }
+# Runs that share a start side by side (scripts/plot_runs.py, the figure of docs/RESULTS.md's
+# wall tear); a column the histories lack is refused by name.
+py=python3; [ -x /usr/bin/python3 ] && py=/usr/bin/python3
+"$py" "$src/scripts/plot_runs.py" "$out/runs.png" particle_kinetic_energy:log,liquid_left 0 6e-4 \
+  "stopped on its dry granule=$out/d" "gone on=$out/doff" > /dev/null
+test -s "$out/runs.png"
+if "$py" "$src/scripts/plot_runs.py" "$out/bad.png" no_such_column 0 6e-4 "a=$out/d" 2> "$out/badplot.txt"; then
+  echo "a missing column was taken"; exit 1
+fi
+grep -q "no column no_such_column" "$out/badplot.txt" || { cat "$out/badplot.txt"; exit 1; }
 # A study's report says how it ended.
 cat > "$out/study.toml" <<'TOML'
 [study]
