@@ -33,8 +33,11 @@ for ax, spec in zip(axes[:, 0], columns):
         if name not in h:
             sys.exit(f"{label}: history.csv has no column {name}")
         pts = [(t, v) for t, v in zip(h["time"], h[name]) if t0 <= t <= t1]
+        if not pts:
+            sys.exit(f"{label}: history.csv has no row between t = {t0:g} and {t1:g} s")
+        # Past the colour cycle's ten colours the lines tell apart by their style.
         ax.plot([p[0] for p in pts], [p[1] for p in pts], label=label, lw=1.2,
-                ls="-" if i < 5 else "--")
+                ls=("-", "--", ":")[i // 10 % 3])
     if scale == "log":
         ax.set_yscale("log")
     ax.set_ylabel(labels.get(name, name))

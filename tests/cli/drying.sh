@@ -80,6 +80,11 @@ drag=(--set drag.enabled=true)
 "$granula" run "$c" -o "$out/db" --threads 2 "${drag[@]}" --set simulation.end_time=5e-4 > /dev/null
 "$granula" run "$out/db/case.toml" --restart --threads 2 --set simulation.end_time=1e-3 > /dev/null
 diff <(tail -1 "$out/da/history.csv") <(tail -1 "$out/db/history.csv")
+# The momentum budget only watches: with it on, the same history to the bit (drag on, whose
+# implicit reaction the budget books too).
+"$granula" run "$c" -o "$out/dm" --threads 2 "${drag[@]}" --set output.momentum_budget=true \
+  --set simulation.end_time=1e-3 > /dev/null
+cmp "$out/da/history.csv" "$out/dm/history.csv"
 # The same with the reaction handed on ahead (coupling.reaction_lead): the lent impulse on the
 # grid is restored, and without it the restart would part from the straight run.
 lead=(--set coupling.reaction_lead=0.5)

@@ -133,6 +133,10 @@ if "$py" "$src/scripts/plot_runs.py" "$out/bad.png" no_such_column 0 6e-4 "a=$ou
   echo "a missing column was taken"; exit 1
 fi
 grep -q "no column no_such_column" "$out/badplot.txt" || { cat "$out/badplot.txt"; exit 1; }
+if "$py" "$src/scripts/plot_runs.py" "$out/bad.png" liquid_left 1 2 "a=$out/d" 2> "$out/badplot.txt"; then
+  echo "a window without rows was taken"; exit 1
+fi
+grep -q "no row between t = 1 and 2 s" "$out/badplot.txt" || { cat "$out/badplot.txt"; exit 1; }
 # A study's report says how it ended.
 cat > "$out/study.toml" <<'TOML'
 [study]
