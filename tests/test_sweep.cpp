@@ -145,9 +145,12 @@ TEST(Analyze, ReadsTheSnapshotsTimeAndTheNearestHistoryRow) {
                  "<DataSet timestep=\"0\" part=\"0\" file=\"vtk/particles_00000.vtu\"/>\n"
                  "<DataSet timestep=\"0.02\" part=\"0\" file=\"vtk/particles_00001.vtu\"/>\n"
                  "</Collection>\n</VTKFile>\n");
-    EXPECT_EQ(snapshotTime(pvd, "/elsewhere/vtk/particles_00001.vtu"), 0.02);
-    EXPECT_EQ(snapshotTime(pvd, "particles_00000.vtu"), 0.0);
-    EXPECT_FALSE(snapshotTime(pvd, "particles_00002.vtu"));
+    const auto vtk = pvd.parent_path() / "vtk";
+    EXPECT_EQ(snapshotTime(pvd, vtk / "particles_00001.vtu"), 0.02);
+    EXPECT_EQ(snapshotTime(pvd, vtk / ".." / "vtk" / "particles_00000.vtu"), 0.0);
+    EXPECT_FALSE(snapshotTime(pvd, vtk / "particles_00002.vtu"));
+    // The same name in another run's vtk/ is another snapshot, of another time.
+    EXPECT_FALSE(snapshotTime(pvd, "/elsewhere/vtk/particles_00001.vtu"));
     const auto csv = writeLog("analyze_test.csv", "time,liquid_left,x\n0,1,5\n0.0100004,0.8,6\n"
                                                   "0.0199998,0.61,7\n0.03,0.4,8\n");
     EXPECT_EQ(historyValueAt(csv, "liquid_left", 0.02), 0.61); // the nearest row, not the last

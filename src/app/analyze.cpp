@@ -46,9 +46,15 @@ std::optional<std::filesystem::path> lastSnapshot(const std::filesystem::path& d
 
 std::optional<double> snapshotTime(const std::filesystem::path& pvd,
                                    const std::filesystem::path& snapshot) {
+    namespace fs = std::filesystem;
+    auto same = [](const fs::path& a, const fs::path& b) {
+        std::error_code ec;
+        if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+        return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+    };
     try {
         for (const auto& [t, file] : readPvdEntries(pvd))
-            if (std::filesystem::path(file).filename() == snapshot.filename()) return t;
+            if (same(pvd.parent_path() / file, snapshot)) return t;
     } catch (const std::exception&) { // a timestep that is not a number
     }
     return std::nullopt;
@@ -204,21 +210,36 @@ std::filesystem::path analyzeRun(const AnalyzeOptions& o) {
                        (dir / "case.toml").string(), e.what());
         }
     }
-    if (const auto t = snapshotTime(dir / "particles.pvd", snapshot)) {
+    // The snapshot's time and liquid come from the run that wrote it: RUN_DIR's, or the run
+    // whose vtk/ holds it (a snapshot of another run measured in RUN_DIR's box), by the
+    // particles.pvd that lists that very file.
+    std::filesystem::path from = dir;
+    auto t = snapshotTime(dir / "particles.pvd", snapshot);
+    if (!t) {
+        from = std::filesystem::absolute(snapshot).parent_path().parent_path();
+        t = snapshotTime(from / "particles.pvd", snapshot);
+    }
+    if (t) {
         facts.simulatedTime = *t;
-        facts.liquidLeft = historyValueAt(dir / "history.csv", "liquid_left", *t);
+        facts.liquidLeft = historyValueAt(from / "history.csv", "liquid_left", *t);
         if (facts.liquidLeft && endLiquid) facts.dry = *facts.liquidLeft < *endLiquid;
         // nan in a history continued from a version that did not write it
-        facts.liquidOnWalls = historyValueAt(dir / "history.csv", "liquid_on_walls", *t);
+        facts.liquidOnWalls = historyValueAt(from / "history.csv", "liquid_on_walls", *t);
         if (facts.liquidOnWalls && !std::isfinite(*facts.liquidOnWalls))
             facts.liquidOnWalls.reset();
-        facts.liquidAtGranule = historyValueAt(dir / "history.csv", "liquid_at_granule", *t);
+        facts.liquidAtGranule = historyValueAt(from / "history.csv", "liquid_at_granule", *t);
         if (facts.liquidAtGranule && !std::isfinite(*facts.liquidAtGranule))
             facts.liquidAtGranule.reset();
         // Else from the fluid snapshot of the same time, where the run wrote one.
         if (!facts.liquidOnWalls && facts.liquidLeft)
             facts.liquidOnWalls =
-                liquidOnWallsFromFluidSnapshot(dir, *t, periodic, *facts.liquidLeft);
+                liquidOnWallsFromFluidSnapshot(from, *t, periodic, *facts.liquidLeft);
+    } else {
+        fmt::print(stderr,
+                   "note: no particles.pvd lists {} (neither {}'s nor that of the run whose vtk/ "
+                   "holds it): its time is not known, granule.json says simulated_time 0 and "
+                   "has no liquid figures\n",
+                   snapshot.string(), dir.string());
     }
     // For its last snapshot, what the run itself recorded stands where nothing else says it
     // (a case.toml this version cannot read: then no end_liquid_fraction, so no "dry"), and the

@@ -9,7 +9,8 @@
 
 namespace granula {
 
-// The simulated time particles.pvd gives the snapshot (matched by file name); none if absent.
+// The simulated time particles.pvd gives the snapshot: its entry for that very file (the same
+// name in another run's vtk/ is another snapshot); none if absent.
 std::optional<double> snapshotTime(const std::filesystem::path& pvd,
                                    const std::filesystem::path& snapshot);
 // The value of `column` on the row of history.csv whose time is closest to t; none if the

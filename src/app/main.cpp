@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
     std::string names;
     for (const auto& v : validations()) names += (names.empty() ? "" : ", ") + v.name;
     validate->add_option("NAME", validationName, "one of: " + names + ", or all")->required();
-    validate->add_option("-o,--output", outDir, "output directory (default: runs/validate_NAME)");
+    validate->add_option("-o,--output", outDir,
+                         "each validation writes into DIR/NAME (default: runs/validate_NAME)");
     validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
 
     auto* analyze = app.add_subcommand("analyze", "measure the granule of a run's snapshot");
@@ -102,7 +103,10 @@ int main(int argc, char** argv) {
     sweep->add_option("-o,--output", outDir, "output directory (default: runs/STUDY_NAME)");
     sweep->add_option("-j,--jobs", jobs, "runs at once on this machine (threads are divided)")
         ->check(CLI::Range(1, 256));
-    sweep->add_option("--threads", threads, "threads in all (default: all cores)")
+    sweep
+        ->add_option("--threads", threads,
+                     "threads in all, divided between the -j runs, at least one each (default: "
+                     "all cores); with --emit slurm, each task's cores (default: 2)")
         ->check(CLI::Range(1, 1024));
     std::string emit;
     sweep->add_option("--emit", emit, "write a job script instead of running: slurm")

@@ -473,14 +473,19 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         CellData good;
         good.scalars = {{"alpha", &fluid.alpha()}, {"kappa", &fluid.curvature()}};
         writeGridVti(o.outputDir / "last_good.vti", g, good);
+        // A checkpoint is written every output.checkpoint_minutes: a run that blows up before
+        // its first has none to go on from, and starts again.
+        const bool checkpointed = std::filesystem::exists(o.outputDir / "checkpoint.bin");
         throw SimulationError(fmt::format(
             "blow-up at fluid step {} (t = {:.6e} s): {}; last good state (t = {:.6e} s) in "
-            "{}/last_good.vtu and .vti, the failed step in blow_up.vtu and .vti; go on from the "
-            "last checkpoint with a smaller step: granula run {}/case.toml --restart --set "
-            "solver.cfl=0.2 (or a smaller solver.capillary_factor, or dem.time_step for the "
-            "particles)",
+            "{}/last_good.vtu and .vti, the failed step in blow_up.vtu and .vti; {} with a "
+            "smaller step: granula run {}/case.toml {}--set solver.cfl=0.2 (or a smaller "
+            "solver.capillary_factor, or dem.time_step for the particles)",
             fluid.steps(), fluid.time(), what, goodTime, o.outputDir.string(),
-            o.outputDir.string()));
+            checkpointed ? "go on from the last checkpoint"
+                         : "no checkpoint was written yet: start again",
+            o.outputDir.string(),
+            checkpointed ? std::string("--restart ") : "-o " + o.outputDir.string() + " "));
     };
 
     if (!o.restart) {

@@ -50,6 +50,18 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
     return fmt::format("{}:{}", file.string(), n.source().begin.line);
 }
 
+// A run's values reach its case as --set keys: an error the case gives about one of them is
+// placed where the study gave it (its line, or the sweep's own --set).
+std::string placedInStudy(const CaseError& e, const StudyRun& run) {
+    const std::string what = e.what();
+    if (what.rfind("--set:", 0) != 0) return what;
+    for (std::size_t i = run.values.size(); i-- > 0;) {
+        const std::string& k = run.values[i].first;
+        if (k == e.key() || k.rfind(e.key() + ".", 0) == 0) return run.origins[i] + what.substr(5);
+    }
+    return what;
+}
+
 } // namespace
 
 Study readStudy(const std::filesystem::path& file, const std::vector<std::string>& set) {
@@ -92,6 +104,7 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
                                     file.string()));
     if (axes) {
         std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+        std::vector<std::vector<std::string>> gridOrigins;
         for (const auto& [k, v] : *axes) {
             const std::string key(k.str());
             const auto* list = v.as_array();
@@ -104,6 +117,9 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
             std::vector<std::string> values;
             for (const auto& e : *list) values.push_back(tomlText(e));
             grid.emplace_back(key, values);
+            std::vector<std::string> at;
+            for (const auto& e : *list) at.push_back(where(e, file));
+            gridOrigins.push_back(at);
             st.keys.push_back(key);
         }
         if (grid.empty())
@@ -113,6 +129,7 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
             StudyRun run;
             for (std::size_t a = 0; a < grid.size(); ++a) {
                 run.values.emplace_back(grid[a].first, grid[a].second[at[a]]);
+                run.origins.push_back(gridOrigins[a][at[a]]);
                 run.name +=
                     (run.name.empty() ? "" : "__") + dirPart(grid[a].first, grid[a].second[at[a]]);
             }
@@ -130,6 +147,7 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
             for (const auto& [k, v] : *row) {
                 const std::string key(k.str());
                 run.values.emplace_back(key, tomlText(v));
+                run.origins.push_back(where(v, file));
                 run.name += (run.name.empty() ? "" : "__") + dirPart(key, tomlText(v));
                 if (std::find(st.keys.begin(), st.keys.end(), key) == st.keys.end())
                     st.keys.push_back(key);
@@ -140,15 +158,26 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
     // [fixed]: case keys set the same way in every run (not part of the run names).
     if (const auto* fixed = t["fixed"].as_table()) {
         std::vector<std::pair<std::string, std::string>> common;
+        std::vector<std::string> at;
         for (const auto& [k, v] : *fixed) {
+            const std::string key(k.str());
             if (v.is_table())
-                throw CaseError(std::string(k.str()),
-                                fmt::format("{}: [fixed] takes dotted keys in quotes, e.g. "
-                                            "\"drag.enabled\" = true",
-                                            where(v, file)));
-            common.emplace_back(std::string(k.str()), tomlText(v));
+                throw CaseError(key, fmt::format("{}: [fixed] takes dotted keys in quotes, e.g. "
+                                                 "\"drag.enabled\" = true",
+                                                 where(v, file)));
+            // Set after the axes, it would win over them in every run, under the axes' names.
+            if (std::find(st.keys.begin(), st.keys.end(), key) != st.keys.end())
+                throw CaseError(key,
+                                fmt::format("{}: [fixed] sets '{}', which the study varies "
+                                            "({}); give it in one place",
+                                            where(v, file), key, axes ? "[axes]" : "[[rows]]"));
+            common.emplace_back(key, tomlText(v));
+            at.push_back(where(v, file));
         }
-        for (auto& run : st.runs) run.values.insert(run.values.end(), common.begin(), common.end());
+        for (auto& run : st.runs) {
+            run.values.insert(run.values.end(), common.begin(), common.end());
+            run.origins.insert(run.origins.end(), at.begin(), at.end());
+        }
         for (const auto& [k, v] : common) st.fixed.push_back(k);
     }
     // --set key=value: like [fixed], given on the command line (e.g. a reduced study).
@@ -160,7 +189,8 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
         if (std::find(st.keys.begin(), st.keys.end(), key) != st.keys.end())
             throw CaseError(key, fmt::format("--set {}: '{}' is an axis of the study {}", kv, key,
                                              file.string()));
-        for (auto& run : st.runs) run.values.emplace_back(key, value);
+        for (auto& run : st.runs)
+            run.values.emplace_back(key, value), run.origins.push_back("--set");
         st.fixed.push_back(key);
         st.commandLineSet.push_back(kv);
     }
@@ -213,8 +243,8 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
             const double w = type->work ? type->work(c) : 1.0;
             run.work = std::isfinite(w) && w > 0 ? w : 1.0;
         } catch (const CaseError& e) {
-            throw CaseError(e.key(),
-                            fmt::format("study {}, run {}: {}", file.string(), run.name, e.what()));
+            throw CaseError(e.key(), fmt::format("study {}, run {}: {}", file.string(), run.name,
+                                                 placedInStudy(e, run)));
         }
     }
     return st;

@@ -12,7 +12,8 @@ namespace granula {
 struct StudyRun {
     std::string name; // directory name, from the parameter values
     std::vector<std::pair<std::string, std::string>> values; // key, TOML value text
-    std::vector<std::string> overrides() const;              // "key=value" for --set
+    std::vector<std::string> origins; // where each value was given: "study.toml:8", "--set"
+    std::vector<std::string> overrides() const; // "key=value" for --set
     double work = 1.0; // relative, from its case type (CaseType::work): weighs its progress
 };
 

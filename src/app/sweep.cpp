@@ -156,7 +156,7 @@ bool runFinished(const std::filesystem::path& runDir) {
 }
 
 std::string slurmScript(const Study& st, const std::filesystem::path& dir,
-                        const std::filesystem::path& granula) {
+                        const std::filesystem::path& granula, int threadsPerRun) {
     std::ostringstream s;
     const auto absDir = std::filesystem::absolute(dir);
     s << "#!/bin/bash\n"
@@ -167,7 +167,7 @@ std::string slurmScript(const Study& st, const std::filesystem::path& dir,
       << dir.string() << " --collect\n"
       << "#SBATCH --job-name=granula-" << st.file.stem().string() << "\n"
       << "#SBATCH --array=0-" << st.runs.size() - 1 << "\n"
-      << "#SBATCH --cpus-per-task=2\n"
+      << "#SBATCH --cpus-per-task=" << threadsPerRun << "\n"
       << "#SBATCH --output=" << (absDir / "slurm-%A_%a.log").string() << "\n"
       << "set -euo pipefail\n"
       << "GRANULA=${GRANULA:-" << shellQuote(std::filesystem::absolute(granula).string()) << "}\n"
@@ -399,7 +399,8 @@ int runSweep(const Study& st, const SweepOptions& o) {
     const auto exe = selfExecutable();
     if (!o.collectOnly) checkCommandLineSet(st, o.outputDir);
     if (o.emitSlurm) {
-        const auto script = slurmScript(st, o.outputDir, exe);
+        // On a cluster each task is one run on cores of its own: --threads is per run there.
+        const auto script = slurmScript(st, o.outputDir, exe, o.threads > 0 ? o.threads : 2);
         std::ofstream(o.outputDir / "sweep.slurm") << script;
         fmt::print("wrote {} ({} array tasks); submit it with sbatch, then run --collect\n",
                    (o.outputDir / "sweep.slurm").string(), st.runs.size());

@@ -25,9 +25,10 @@ struct SweepOptions {
 int runSweep(const Study& study, const SweepOptions& o);
 // Writes results.csv, the figures and REPORT.md from whatever runs have finished.
 int collectStudy(const Study& study, const std::filesystem::path& dir);
-// The SLURM array job script (one task per run), returned and written to dir/sweep.slurm.
+// The SLURM array job script (one task per run), returned and written to dir/sweep.slurm; each
+// task asks for `threadsPerRun` cores and runs on them.
 std::string slurmScript(const Study& study, const std::filesystem::path& dir,
-                        const std::filesystem::path& granula);
+                        const std::filesystem::path& granula, int threadsPerRun = 2);
 
 bool runFinished(const std::filesystem::path& runDir);
 // A flat JSON file's scalar values as written ("key": value lines; vectors left out), e.g.

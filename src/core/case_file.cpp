@@ -137,13 +137,26 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
     return prev[b.size()];
 }
 
+// Compared with the keys and tables as deep as `path`: a misspelt table ([particle]) is
+// closest to a table (particles), not to a short key of another one.
 std::string Schema::closest(const std::string& path) const {
+    const auto depth = std::count(path.begin(), path.end(), '.');
     std::string best;
     std::size_t bestD = std::string::npos;
     for (const auto& p : allPaths()) {
-        std::size_t d = editDistance(path, p);
-        if (d < bestD) bestD = d, best = p;
+        std::size_t end = std::string::npos; // p up to its (depth + 1)-th dot
+        for (std::size_t i = 0, dots = 0; i < p.size() && end == std::string::npos; ++i)
+            if (p[i] == '.' && dots++ == std::size_t(depth)) end = i;
+        const std::string q = p.substr(0, end);
+        if (std::count(q.begin(), q.end(), '.') != depth) continue;
+        std::size_t d = editDistance(path, q);
+        if (d < bestD) bestD = d, best = q;
     }
+    if (best.empty()) // deeper than any key
+        for (const auto& p : allPaths()) {
+            std::size_t d = editDistance(path, p);
+            if (d < bestD) bestD = d, best = p;
+        }
     return best;
 }
 
@@ -342,8 +355,10 @@ struct CaseBuilder {
 
     static std::string at(const toml::node& n, const std::string& source) {
         const auto& s = n.source();
-        if (s.path && *s.path == "--set") return "--set";
-        return s.begin.line ? fmt::format("{}:{}", source, s.begin.line) : source;
+        // A value of --set is a copy, which keeps no source: every node read from the file has
+        // its line.
+        if ((s.path && *s.path == "--set") || !s.begin.line) return "--set";
+        return fmt::format("{}:{}", source, s.begin.line);
     }
 
     CaseValue convert(const toml::node& n, const KeySpec& k, const std::string& shown) const {

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace granula {
@@ -185,9 +187,21 @@ std::pair<Vec3, double> dropInBox(const Case& c, const Grid& g) {
         c.has("drop.centre") ? c.vector("drop.centre") : g.origin + 0.5 * g.extent();
     const double radius = 0.5 * c.real("drop.diameter");
     const Vec3 lo = g.origin, hi = g.origin + g.extent();
-    for (int d = 0; radius > 0 && d < 3; ++d)
-        if (centre[d] - radius < lo[d] || centre[d] + radius > hi[d])
-            c.fail("drop.diameter", "the drop does not fit in the box");
+    double room = std::numeric_limits<double>::infinity(); // the largest radius that fits
+    for (int d = 0; d < 3; ++d) room = std::min({room, centre[d] - lo[d], hi[d] - centre[d]});
+    if (c.given("drop.centre") && !(room > 0))
+        c.fail("drop.centre", fmt::format("the drop's centre is not inside the box: allowed "
+                                          "[{:g}, {:g}] x [{:g}, {:g}] x [{:g}, {:g}] m",
+                                          lo.x, hi.x, lo.y, hi.y, lo.z, hi.z));
+    if (radius > room)
+        c.fail("drop.diameter",
+               c.given("drop.centre")
+                   ? fmt::format("the drop does not fit in the box about its centre drop.centre "
+                                 "= [{:g}, {:g}, {:g}] ({}): allowed (0, {:g}] m",
+                                 centre.x, centre.y, centre.z, c.where("drop.centre"), 2 * room)
+                   : fmt::format("the drop does not fit in the box about its centre: allowed "
+                                 "(0, {:g}] m",
+                                 2 * room));
     return {centre, radius};
 }
 

@@ -40,6 +40,13 @@ grep -q '"dry": 1' "$out/dry/granule.json" # what the run recorded stands
 "$granula" run "$c" -o "$out/novtk" --threads 1 --set simulation.end_time=2e-4 --set output.vtk=false > /dev/null
 "$granula" analyze "$out/novtk" --snapshot "$out/dry/vtk/particles_00001.vtu" -o "$out/any" > /dev/null
 test -s "$out/any/granule.json"
+# Its time and liquid are those of the run that wrote it (the one whose vtk/ holds it), not of a
+# snapshot of the same name in RUN_DIR.
+grep -q '"simulated_time": 0.001,' "$out/any/granule.json" || { cat "$out/any/granule.json"; exit 1; }
+cmp <(grep '"liquid_left"' "$out/any/granule.json") <(grep '"liquid_left"' "$early")
+"$granula" run "$c" -o "$out/other" --threads 1 --set simulation.end_time=2e-4 --set output.interval=1e-4 > /dev/null
+"$granula" analyze "$out/other" --snapshot "$out/dry/vtk/particles_00001.vtu" -o "$out/any2" > /dev/null
+grep -q '"simulated_time": 0.001,' "$out/any2/granule.json" || { cat "$out/any2/granule.json"; exit 1; }
 head -1 "$out/dry/history.csv" | grep -q "^time,liquid_left,liquid_volume,mean_distance"
 # A gravity the capillary step cannot carry: stopped with rc 3, naming the quantity, the step
 # and the place, the last good state on disk.
@@ -50,8 +57,20 @@ set -e
 test "$rc" -eq 3 || { echo "blow-up rc $rc"; cat "$out/boom.err"; exit 1; }
 grep -q "blow-up at fluid step [0-9]* .*fluid speed .* m/s (CFL .*) on the [xyz]-face .*cells* (.*) at (.*) m, alpha = " "$out/boom.err" ||
   { echo "blow-up message lacks the place:"; cat "$out/boom.err"; exit 1; }
-grep -q "granula run $out/boom/case.toml --restart --set solver.cfl=0.2" "$out/boom.err" ||
+# It blew up before its first checkpoint: the way on starts again, into the same directory.
+test ! -e "$out/boom/checkpoint.bin"
+grep -q "no checkpoint was written yet: start again with a smaller step: granula run $out/boom/case.toml -o $out/boom --set solver.cfl=0.2" "$out/boom.err" ||
   { echo "blow-up message lacks the way on:"; cat "$out/boom.err"; exit 1; }
+# One that blows up after a checkpoint goes on from it.
+"$granula" run "$c" -o "$out/boom2" --threads 1 --set simulation.end_time=2e-4 > /dev/null
+set +e
+"$granula" run "$out/boom2/case.toml" --restart --threads 1 --set simulation.end_time=4e-4 \
+  --set 'fluid.gravity=[0.0, 0.0, -1e7]' > /dev/null 2> "$out/boom2.err"
+rc=$?
+set -e
+test "$rc" -eq 3 || { echo "blow-up after a restart: rc $rc"; cat "$out/boom2.err"; exit 1; }
+grep -q "; go on from the last checkpoint with a smaller step: granula run $out/boom2/case.toml --restart --set solver.cfl=0.2" "$out/boom2.err" ||
+  { echo "blow-up message lacks the way on from the checkpoint:"; cat "$out/boom2.err"; exit 1; }
 test -s "$out/boom/last_good.vtu" && test -s "$out/boom/last_good.vti"
 test -s "$out/boom/blow_up.vtu" && test -s "$out/boom/blow_up.vti"
 # The last good state is one state: its fluid file holds alpha and its curvature only (the

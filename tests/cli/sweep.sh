@@ -70,6 +70,9 @@ for g in "$out"/s/*/granule.json; do mv "$g.bak" "$g"; done
 "$granula" sweep "$out/study.toml" -o "$out/slurm" --emit slurm > /dev/null
 script="$out/slurm/sweep.slurm"
 grep -q "^#SBATCH --array=0-3$" "$script"
+grep -q "^#SBATCH --cpus-per-task=2$" "$script" # by default; --threads sets each task's cores
+"$granula" sweep "$out/study.toml" -o "$out/slurm4" --emit slurm --threads 4 > /dev/null
+grep -q "^#SBATCH --cpus-per-task=4$" "$out/slurm4/sweep.slurm"
 test "$(grep -c -- "--set 'body.central_acceleration=" "$script")" -eq 4
 grep -q 'exec "$GRANULA" run' "$script"
 bash -n "$script"
@@ -102,9 +105,14 @@ bad() { # pattern, then the [axes] body
   grep -q -- "$1" <<<"$msg" || { echo "message lacks '$1': $msg"; exit 1; }
   test ! -d "$out/bad" || test -z "$(ls -A "$out/bad")" || { echo "a run started"; exit 1; }
 }
-bad "particles.cohesion_dyr" '"particles.cohesion_dyr" = [1.0]'
+# A value's error is placed on the study's line that gave it, not on the base case.
+bad "bad.toml:4: unknown key 'particles.cohesion_dyr'; did you mean 'particles.cohesion_dry'" \
+  '"particles.cohesion_dyr" = [1.0]'
 bad "is an empty list" '"particles.cohesion_dry" = []'
-bad "particles.poisson_ratio = 0.7 is out of range" '"particles.poisson_ratio" = [0.3, 0.7]'
+bad "bad.toml:4: particles.poisson_ratio = 0.7 is out of range" '"particles.poisson_ratio" = [0.3, 0.7]'
+# A [fixed] key that is also an axis would win over it in every run, under the axis' names.
+bad "bad.toml:6: \[fixed\] sets 'particles.poisson_ratio', which the study varies" \
+  "$(printf '"particles.poisson_ratio" = [0.3, 0.4]\n[fixed]\n"particles.poisson_ratio" = 0.3')"
 # A value every key allows on its own, which the case's geometry does not: the second run's
 # sphere of particles would stick out of the 1 mm box.
 bad "insertion.diameter = 0.0015: the insertion sphere must lie inside the domain box" \
