@@ -81,6 +81,19 @@ TEST(CaseFile, UnknownKeyNamesKeyLineAndClosestValidKey) {
 TEST(CaseFile, UnknownTableIsAnError) {
     const auto e = errorOf(std::string(kBase) + "[partcles]\nradius = 1.0\n");
     EXPECT_NE(e.find("unknown key 'partcles"), std::string::npos) << e;
+    // A misspelt table is matched against the tables, not against every key's full name.
+    EXPECT_NE(e.find("did you mean 'particles'?"), std::string::npos) << e;
+}
+
+TEST(CaseFile, AnErrorInASetValueIsPlacedOnTheCommandLine) {
+    const auto e = errorOf(kBase, {"particles.poisson_ratio=0.7"});
+    EXPECT_EQ(e.rfind("--set: particles.poisson_ratio = 0.7 is out of range", 0), 0u) << e;
+    const auto u = errorOf(kBase, {"particles.poison_ratio=0.3"});
+    EXPECT_EQ(u.rfind("--set: unknown key 'particles.poison_ratio'; did you mean "
+                      "'particles.poisson_ratio'?",
+                      0),
+              0u)
+        << u;
 }
 
 TEST(CaseFile, MissingRequiredKeyNamesKeyAndRange) {
