@@ -53,7 +53,13 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
 // A run's values reach its case as --set keys: an error the case gives about one of them is
 // placed where the study gave it (its line, or the sweep's own --set).
 std::string placedInStudy(const CaseError& e, const StudyRun& run) {
-    const std::string what = e.what();
+    std::string what = e.what();
+    // A message that names another key's place as well ("drop.centre = [...] (--set)").
+    for (std::size_t i = 0; i < run.values.size(); ++i) {
+        const auto at = what.find(run.values[i].first + " = ");
+        const auto tag = at == std::string::npos ? at : what.find("(--set)", at);
+        if (tag != std::string::npos) what.replace(tag, 7, "(" + run.origins[i] + ")");
+    }
     if (what.rfind("--set:", 0) != 0) return what;
     for (std::size_t i = run.values.size(); i-- > 0;) {
         const std::string& k = run.values[i].first;

@@ -24,6 +24,10 @@ expect "drop.diameter = 0.0002: the drop does not fit in the box" run "$tiny" -o
 # the centre came from.
 expect "tiny_drop.toml:16: drop.diameter = 8e-05: the drop does not fit in the box about its centre drop.centre = \[2e-05, 8e-05, 8e-05\] (--set): allowed (0, 4e-05\] m" \
   info "$tiny" --set 'drop.centre=[20e-6, 80e-6, 80e-6]'
+# In a study, the centre's place is the study's line.
+printf '[study]\nbase = "%s"\n[axes]\n"drop.centre" = [[20e-6, 80e-6, 80e-6]]\n' "$tiny" > "$out/centre_study.toml"
+expect "about its centre drop.centre = \[2e-05, 8e-05, 8e-05\] (.*centre_study.toml:4): allowed (0, 4e-05\] m" \
+  sweep "$out/centre_study.toml" -o "$out/cs"
 expect "drop.centre = .*: the drop's centre is not inside the box: allowed \[0, 0.00016\] x" \
   info "$tiny" --set 'drop.centre=[-1e-6, 80e-6, 80e-6]'
 # A value given by --set is placed there, not on the case file.
