@@ -189,7 +189,7 @@ std::pair<Vec3, double> dropInBox(const Case& c, const Grid& g) {
     const Vec3 lo = g.origin, hi = g.origin + g.extent();
     double room = std::numeric_limits<double>::infinity(); // the largest radius that fits
     for (int d = 0; d < 3; ++d) room = std::min({room, centre[d] - lo[d], hi[d] - centre[d]});
-    if (c.given("drop.centre") && !(room > 0))
+    if (radius > 0 && c.given("drop.centre") && !(room > 0))
         c.fail("drop.centre", fmt::format("the drop's centre is not inside the box: allowed "
                                           "[{:g}, {:g}] x [{:g}, {:g}] x [{:g}, {:g}] m",
                                           lo.x, hi.x, lo.y, hi.y, lo.z, hi.z));
