@@ -38,7 +38,8 @@ void declareCommonKeys(Schema& s) {
 
 std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
                                               const std::vector<std::string>& overrides,
-                                              Schema& schema) {
+                                              Schema& schema,
+                                              const std::vector<std::string>& overrideOrigins) {
     // First pass: only the type, so the right schema checks every other key.
     Schema typeOnly;
     declareCommonKeys(typeOnly);
@@ -66,7 +67,7 @@ std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
     }
     declareCommonKeys(schema);
     ct->declare(schema);
-    Case c = loadCase(file, schema, overrides);
+    Case c = loadCase(file, schema, overrides, overrideOrigins);
     if (ct->check) ct->check(c);
     return {ct, std::move(c)};
 }

@@ -33,10 +33,12 @@ struct CaseType {
 };
 
 const std::vector<CaseType>& caseTypes();
-// Read a case file: find its type, then check it against that type's schema.
+// Read a case file: find its type, then check it against that type's schema. The overrides'
+// origins place their values in messages (loadCase).
 std::pair<const CaseType*, Case> readCaseFile(const std::filesystem::path& file,
                                               const std::vector<std::string>& overrides,
-                                              Schema& schemaStorage);
+                                              Schema& schemaStorage,
+                                              const std::vector<std::string>& overrideOrigins = {});
 void declareCommonKeys(Schema& s);
 // The box's corners (domain.min, domain.max) where its sides are walls, for the granule report.
 std::optional<std::pair<Vec3, Vec3>> boxOf(const Case& c);

@@ -50,24 +50,6 @@ std::string where(const toml::node& n, const std::filesystem::path& file) {
     return fmt::format("{}:{}", file.string(), n.source().begin.line);
 }
 
-// A run's values reach its case as --set keys: an error the case gives about one of them is
-// placed where the study gave it (its line, or the sweep's own --set).
-std::string placedInStudy(const CaseError& e, const StudyRun& run) {
-    std::string what = e.what();
-    // A message that names another key's place as well ("drop.centre = [...] (--set)").
-    for (std::size_t i = 0; i < run.values.size(); ++i) {
-        const auto at = what.find(run.values[i].first + " = ");
-        const auto tag = at == std::string::npos ? at : what.find("(--set)", at);
-        if (tag != std::string::npos) what.replace(tag, 7, "(" + run.origins[i] + ")");
-    }
-    if (what.rfind("--set:", 0) != 0) return what;
-    for (std::size_t i = run.values.size(); i-- > 0;) {
-        const std::string& k = run.values[i].first;
-        if (k == e.key() || k.rfind(e.key() + ".", 0) == 0) return run.origins[i] + what.substr(5);
-    }
-    return what;
-}
-
 } // namespace
 
 Study readStudy(const std::filesystem::path& file, const std::vector<std::string>& set) {
@@ -245,12 +227,13 @@ Study readStudy(const std::filesystem::path& file, const std::vector<std::string
     for (auto& run : st.runs) {
         Schema schema;
         try {
-            const auto [type, c] = readCaseFile(st.baseCase, run.overrides(), schema);
+            // Its values are placed on the study's lines (or the sweep's --set) in messages.
+            const auto [type, c] = readCaseFile(st.baseCase, run.overrides(), schema, run.origins);
             const double w = type->work ? type->work(c) : 1.0;
             run.work = std::isfinite(w) && w > 0 ? w : 1.0;
         } catch (const CaseError& e) {
-            throw CaseError(e.key(), fmt::format("study {}, run {}: {}", file.string(), run.name,
-                                                 placedInStudy(e, run)));
+            throw CaseError(e.key(),
+                            fmt::format("study {}, run {}: {}", file.string(), run.name, e.what()));
         }
     }
     return st;

@@ -351,20 +351,22 @@ std::vector<std::string> changedKeys(const Case& was, const Case& now) {
 
 struct CaseBuilder {
     const std::string& source;
-    std::vector<std::string> overridden; // keys given by --set
+    // Keys given as overrides, each with where it was given ("--set", or a study's line).
+    std::vector<std::pair<std::string, std::string>> overridden;
 
-    static std::string at(const toml::node& n, const std::string& source) {
+    // Where the value of `shown` (or a key under it, for a table) was given: its override's
+    // place, else its line in the file. (An override's node is a copy, which keeps no source.)
+    std::string at(const toml::node& n, const std::string& shown) const {
+        for (auto it = overridden.rbegin(); it != overridden.rend(); ++it)
+            if (it->first == shown || it->first.rfind(shown + ".", 0) == 0) return it->second;
         const auto& s = n.source();
-        // A value of --set is a copy, which keeps no source: every node read from the file has
-        // its line.
-        if ((s.path && *s.path == "--set") || !s.begin.line) return "--set";
-        return fmt::format("{}:{}", source, s.begin.line);
+        return s.begin.line ? fmt::format("{}:{}", source, s.begin.line) : source;
     }
 
     CaseValue convert(const toml::node& n, const KeySpec& k, const std::string& shown) const {
         auto bad = [&](const std::string& got) -> CaseError {
             return CaseError(shown, fmt::format("{}: {} has the wrong type ({}); expected {}",
-                                                at(n, source), shown, got, k.rangeText()));
+                                                at(n, shown), shown, got, k.rangeText()));
         };
         auto typeName = [](const toml::node& x) -> std::string {
             switch (x.type()) {
@@ -386,7 +388,7 @@ struct CaseBuilder {
         };
         auto outOfRange = [&](const std::string& val) -> CaseError {
             return CaseError(shown, fmt::format("{}: {} = {} is out of range: allowed {}",
-                                                at(n, source), shown, val, k.rangeText()));
+                                                at(n, shown), shown, val, k.rangeText()));
         };
         auto number = [&](const toml::node& x, double& out) {
             if (auto f = x.as_floating_point()) return out = f->get(), true;
@@ -418,7 +420,7 @@ struct CaseBuilder {
             if (!k.choices.empty() &&
                 std::find(k.choices.begin(), k.choices.end(), v) == k.choices.end())
                 throw CaseError(shown, fmt::format("{}: {} = \"{}\" is not valid: allowed {}",
-                                                   at(n, source), shown, v, k.rangeText()));
+                                                   at(n, shown), shown, v, k.rangeText()));
             return v;
         }
         case KeyType::Vector: {
@@ -448,10 +450,7 @@ struct CaseBuilder {
             if (const KeySpec* k = schema.find(path)) {
                 auto& e = c.entries_.at(path);
                 e.value = convert(node, *k, shown);
-                e.origin =
-                    std::find(overridden.begin(), overridden.end(), shown) != overridden.end()
-                        ? "--set"
-                        : at(node, source);
+                e.origin = at(node, shown);
                 e.given = true;
                 continue;
             }
@@ -459,7 +458,7 @@ struct CaseBuilder {
                 auto arr = node.as_array();
                 if (!arr || !arr->is_array_of_tables())
                     throw CaseError(shown, fmt::format("{}: {} must be an array of tables ([[{}]])",
-                                                       at(node, source), shown, path));
+                                                       at(node, shown), shown, path));
                 auto& list = c.arrays_[path];
                 for (std::size_t i = 0; i < arr->size(); ++i) {
                     std::string pre = fmt::format("{}{}[{}].", shownPrefix, path, i);
@@ -478,7 +477,7 @@ struct CaseBuilder {
             }
             std::string near = schema.closest(path);
             throw CaseError(shown, fmt::format("{}: unknown key '{}'; did you mean '{}{}'?",
-                                               at(node, source), shown, shownPrefix, near));
+                                               at(node, shown), shown, shownPrefix, near));
         }
     }
 
@@ -545,7 +544,8 @@ static void applyOverride(toml::table& root, const std::string& assignment) {
 }
 
 Case parseCase(const std::string& text, const std::string& sourceName, const Schema& schema,
-               const std::vector<std::string>& overrides) {
+               const std::vector<std::string>& overrides,
+               const std::vector<std::string>& overrideOrigins) {
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(sourceName));
@@ -554,11 +554,12 @@ Case parseCase(const std::string& text, const std::string& sourceName, const Sch
                                         e.source().begin.line, e.description()));
     }
     CaseBuilder b{sourceName, {}};
-    for (const auto& o : overrides) {
+    for (std::size_t i = 0; i < overrides.size(); ++i) {
+        const std::string& o = overrides[i];
         applyOverride(root, o);
         std::string key = o.substr(0, o.find('='));
         key.erase(key.find_last_not_of(" \t") + 1);
-        b.overridden.push_back(key);
+        b.overridden.emplace_back(key, i < overrideOrigins.size() ? overrideOrigins[i] : "--set");
     }
     return b.build(root, schema, "");
 }
@@ -575,12 +576,13 @@ toml::table readTomlFile(const std::filesystem::path& file, const std::string& w
 }
 
 Case loadCase(const std::filesystem::path& file, const Schema& schema,
-              const std::vector<std::string>& overrides) {
+              const std::vector<std::string>& overrides,
+              const std::vector<std::string>& overrideOrigins) {
     std::ifstream in(file);
     if (!in) throw CaseError("", fmt::format("cannot read case file '{}'", file.string()));
     std::stringstream ss;
     ss << in.rdbuf();
-    return parseCase(ss.str(), file.string(), schema, overrides);
+    return parseCase(ss.str(), file.string(), schema, overrides, overrideOrigins);
 }
 
 } // namespace granula

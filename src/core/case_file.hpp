@@ -117,11 +117,14 @@ class Case {
 };
 
 // Parse a case from TOML text (sourceName names it in messages) and apply `--set key=value`
-// overrides. Throws CaseError.
+// overrides; messages and `where` place override i at overrideOrigins[i] (a study's line),
+// "--set" where none is given. Throws CaseError.
 Case parseCase(const std::string& text, const std::string& sourceName, const Schema& schema,
-               const std::vector<std::string>& overrides = {});
+               const std::vector<std::string>& overrides = {},
+               const std::vector<std::string>& overrideOrigins = {});
 Case loadCase(const std::filesystem::path& file, const Schema& schema,
-              const std::vector<std::string>& overrides = {});
+              const std::vector<std::string>& overrides = {},
+              const std::vector<std::string>& overrideOrigins = {});
 
 std::string formatValue(const CaseValue& v);
 // The keys whose values differ between two resolved cases of one schema, each as
