@@ -114,6 +114,26 @@ TEST(SweepProgress, RunsAreWeighedByTheirWork) {
     for (const auto& run : readStudy(cases + "study_quick_dem.toml").runs) EXPECT_EQ(run.work, 1.0);
 }
 
+// A vector axis names its runs by its numbers as written, each run's value as TOML the case
+// reads back (before, an array's text came from toml++'s printer: "__2.0000000000000002e-05__").
+TEST(Study, AVectorAxisGivesShortRunNamesAndValuesTheCaseReads) {
+    const auto dir = std::filesystem::temp_directory_path() / "granula_vector_axis";
+    std::filesystem::create_directories(dir);
+    const std::string base = std::string(GRANULA_SOURCE_DIR) + "/tests/cases/tiny_drop.toml";
+    std::ofstream(dir / "study.toml") << "[study]\nbase = \"" << base
+                                      << "\"\n[axes]\n\"drop.centre\" = [[6.0000000000000002e-05, "
+                                         "8e-5, 8e-5], [8e-5, 8e-5, 8e-5]]\n";
+    const Study st = readStudy(dir / "study.toml");
+    ASSERT_EQ(st.runs.size(), 2u);
+    EXPECT_EQ(st.runs[0].name, "centre-6e-05_8e-05_8e-05");
+    EXPECT_EQ(st.runs[1].name, "centre-8e-05_8e-05_8e-05");
+    ASSERT_EQ(st.runs[0].values.size(), 1u);
+    EXPECT_EQ(st.runs[0].values[0].second, "[6e-05, 8e-05, 8e-05]");
+    EXPECT_EQ(st.runs[0].overrides(),
+              std::vector<std::string>{"drop.centre=[6e-05, 8e-05, 8e-05]"});
+    std::filesystem::remove_all(dir);
+}
+
 // The sweep's fraction: runs weighed by their work, a resumed run only for what was left of it.
 TEST(SweepProgress, ResumedRunsCountWhatWasLeftOfThem) {
     // Two fresh runs, the second three times the work: the first done is a quarter.

@@ -30,6 +30,15 @@ std::string tomlText(const toml::node& n) {
         return t;
     }
     if (auto t = n.as_string()) return t->get(); // plic, not 'plic': names and tables
+    if (auto a = n.as_array()) {
+        // Each element as a number is written, so that a vector's run name stays short.
+        std::string t = "[";
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            const toml::node& e = *a->get(i);
+            t += (i ? ", " : "") + (e.is_string() ? "\"" + tomlText(e) + "\"" : tomlText(e));
+        }
+        return t + "]";
+    }
     std::ostringstream s;
     n.visit([&](const auto& v) { s << v; });
     return s.str();
@@ -38,11 +47,17 @@ std::string tomlText(const toml::node& n) {
 // A short, filesystem-safe name for one value: the last part of the key and the value.
 std::string dirPart(const std::string& key, const std::string& value) {
     std::string leaf = key.substr(key.rfind('.') + 1);
+    // Other characters become one '_' a run ("[1e-05, 2e-05]" gives 1e-05_2e-05).
     std::string v;
-    for (char c : value)
-        v += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+')
-                 ? c
-                 : '_';
+    for (char c : value) {
+        const bool kept =
+            std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+';
+        if (kept)
+            v += c;
+        else if (!v.empty() && v.back() != '_')
+            v += '_';
+    }
+    while (!v.empty() && v.back() == '_') v.pop_back();
     return leaf + "-" + v;
 }
 
