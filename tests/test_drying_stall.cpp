@@ -244,11 +244,20 @@ TEST(DryingStall, AGranuleIsDoneWhenDryOrWhenOnlyWallFilmsAreLeft) {
     // Both at once (a dry granule away from the films), each by its own switch.
     e = granuleEnd(0.0, 0.97, 0.02, 0.02, end, true, true);
     EXPECT_TRUE(e.dry && e.onWalls);
-    // No granule yet (the largest cluster under half of the particles, or no share to go by):
-    // never done; half of them is a granule.
-    EXPECT_FALSE(granuleEnd(0.0, 0.4, 0.02, 0.02, end, true, true).any());
+    // A dry cluster of under half of the particles is no granule (half of them is one), while
+    // the drop still dries elsewhere; with no share to go by nothing is done.
+    EXPECT_FALSE(granuleEnd(0.0, 0.4, 0.05, 0.02, end, true, true).any());
+    EXPECT_TRUE(granuleEnd(0.0, 0.5, 0.05, 0.02, end, true, true).dry);
     EXPECT_FALSE(granuleEnd(0.0, std::nan(""), 0.02, 0.02, end, true, true).any());
+    EXPECT_FALSE(granuleEnd(0.0, 0.0, 0.02, 0.02, end, true, true).any());
     EXPECT_TRUE(granuleEnd(0.0, 0.5, 0.02, 0.02, end, true, true).onWalls);
+    // With only wall films left the drop is gone: a drop torn apart on the walls is done
+    // whatever its largest piece holds (the drag study's torn 10σ0 run at 1.2 s: 1 363 of
+    // 4 687 particles, 8.6 % of the liquid left, all but 10⁻⁷ of it on the walls), but its
+    // piece is not judged dry.
+    e = granuleEnd(0.0, 1363.0 / 4687.0, 0.0858, 0.0858 - 1e-7, end, true, true);
+    EXPECT_TRUE(e.onWalls && !e.dry);
+    EXPECT_FALSE(granuleEnd(0.0, 1363.0 / 4687.0, 0.0858, 0.0858 - 1e-7, end, true, false).any());
     // Twice end_liquid_fraction away from the walls is not done.
     EXPECT_FALSE(granuleEnd(1.0, 0.97, 0.5, 0.498, end, true, true).any());
 }

@@ -616,7 +616,14 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                            limit);
     };
     if (onWallFilms) {
-        fmt::print("only films on the walls are left and the granule has settled: over the last "
+        // A drop torn apart on the walls: its largest piece is what was judged, and measured.
+        const double share = run.granule().share;
+        const std::string torn =
+            share < 0.5 ? fmt::format(" (the largest piece of a drop torn apart: {:.0f} % of the "
+                                      "particles; the rest lie in smaller clusters and strays)",
+                                      100 * share)
+                        : std::string();
+        fmt::print("only films on the walls are left and the granule{} has settled: over the last "
                    "{:.4g} s its radius of gyration {}, and less than drying.end_liquid_fraction "
                    "= {:g} of the drop's liquid lies outside the cells along the box's walls. "
                    "{:.2f} % of the drop's liquid is left, {:.2f} % of the drop's in those cells "
@@ -624,7 +631,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
                    "span. Flat films dry slowly under the paper's evaporation (MODEL.md eq. 12). "
                    "The granule is measured as it stands; granula run {}/case.toml --restart "
                    "--set drying.end_when_liquid_on_walls=false goes on.\n",
-                   ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(),
+                   torn, ender.span(), movedText(), endLiquid, 100 * run.liquidLeft(),
                    100 * run.liquidOnWalls(), 100 * atGranule, ender.lossFraction(),
                    o.outputDir.string());
     } else if (endedOnGranule) {

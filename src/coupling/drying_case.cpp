@@ -20,9 +20,9 @@ void declareDryingKeys(Schema& s) {
     s.boolean("drying.end_when_liquid_on_walls",
               "with the stall check on, the run also ends at a window's end where all the liquid "
               "left lies in the cells along the box's walls (less than "
-              "drying.end_liquid_fraction of the drop's liquid elsewhere, the granule holding "
-              "half of the particles) and the granule's size settled, though those films still "
-              "dry slowly")
+              "drying.end_liquid_fraction of the drop's liquid elsewhere) and the granule's "
+              "size settled (of a drop torn apart, its largest piece's), though those films "
+              "still dry slowly")
         .defaultsTo(true);
     s.real("drying.dry_granule_window", "",
            "with drying.end_when_granule_dry or drying.end_when_liquid_on_walls, the "

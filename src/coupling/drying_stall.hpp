@@ -45,14 +45,20 @@ struct DryingStallLimits {
 // Whether the granule is done drying in the sense that lets a run end once its size has
 // settled (DryingStall::check's `granuleDone`), the liquid elsewhere still going. All in
 // fractions of the drop's liquid; `share`: of the particles in the granule (the largest
-// contact cluster), which must hold half of them (a few particles in contact early on, or
-// strays dry on a wall, are no granule).
-// - dry (`endWhenDry`): less than `endLiquid` lies within a cell of it;
+// contact cluster).
+// - dry (`endWhenDry`): less than `endLiquid` lies within a cell of it, and it holds half of
+//   the particles (a few particles in contact early on, or strays dry on a wall while the drop
+//   dries elsewhere, are no granule);
 // - only wall films left (`endOnWalls`): less than `endLiquid` lies outside the cells along the
 //   box's walls. Flat films there dry slowly under eq. 12, and a granule that met the wall
 //   keeps some of that film around it: the drag study's 10σ0 runs kept 0.8 % of the drop's
 //   liquid within a cell of their granules, which had not moved for 0.3 s, while the 8.5 % on
-//   the walls dried by a fifth each tenth of a second.
+//   the walls dried by a fifth each tenth of a second. Here the drop is gone, so this holds for
+//   a granule of any share: a drop torn apart on the walls (the drag study's 10σ0,
+//   ω_wet/ω_dry = 1 run: 1 363 of 4 687 particles in its largest cluster, whose size had held
+//   since 0.22 s, with only wall films left from 0.782 s) ends once its largest piece has
+//   settled, as a whole granule with strays on the walls does, instead of drying its films
+//   on to the long stall window's end (1.248 s).
 struct GranuleEnd {
     bool dry = false, onWalls = false;
     bool any() const { return dry || onWalls; }
@@ -61,8 +67,8 @@ inline GranuleEnd granuleEnd(double liquidAtGranule, double share, double liquid
                              double liquidOnWalls, double endLiquid, bool endWhenDry,
                              bool endOnWalls) {
     GranuleEnd e;
-    if (!(share >= 0.5)) return e;
-    e.dry = endWhenDry && liquidAtGranule < endLiquid;
+    if (!(share > 0)) return e; // no particles, or no share to go by
+    e.dry = endWhenDry && share >= 0.5 && liquidAtGranule < endLiquid;
     e.onWalls = endOnWalls && liquidLeft - liquidOnWalls < endLiquid;
     return e;
 }
