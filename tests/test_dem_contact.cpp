@@ -1,5 +1,6 @@
 // DEM contact law against analytic and independent references (MODEL.md §1).
 #include "particles/cohesion.hpp"
+#include "particles/contact_law.hpp"
 #include "particles/dem.hpp"
 #include "particles/friction.hpp"
 #include "validation/dem_scenarios.hpp"
@@ -155,4 +156,90 @@ TEST(Friction, SlidingCutsTheSpringBackToTheLimit) {
     EXPECT_NEAR(norm(f), 1e-4, 1e-18);
     EXPECT_NEAR(2.0 * norm(xi), 1e-4, 1e-18); // kt |xi| = mu |F_n|
     EXPECT_LT(f.x, 0.0);                      // opposes the motion
+}
+
+// The contact kernel's friction limit is μ |F_e + F_v| (MODEL.md eq. 7): the damping force
+// enters it, cohesion does not. A sliding contact (a tangential displacement far past the
+// limit in one step) of two table-2 spheres at an overlap of 0.05 r, approaching and
+// receding at 0.5 m/s, so that F_v is ±16 % of F_e; with cohesion on, the limit is the same.
+TEST(ContactLaw, TheSlidingLimitHoldsTheDampingForceAndNotTheCohesion) {
+    const Material m = tableTwoMaterial();
+    const double rbar = r / 2, delta = 0.05 * r, s = std::sqrt(rbar * delta);
+    const Vec3 n{0, 0, 1};
+    const double fe = (2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rbar) * std::pow(delta, 1.5);
+    const double d = 2 * r - delta, a2 = intersectionRadius2(r, r, d * d);
+    ASSERT_GT(m.cohesionWet * std::numbers::pi * a2, 0.1 * fe); // cohesion that would count
+    for (const double vn : {-0.5, 0.5}) {
+        const double fv = -m.damping * s * vn; // eq. 5
+        ASSERT_GT(std::abs(fv), 0.1 * fe);
+        for (const bool cohesive : {false, true}) {
+            ContactLaw law = ContactLaw::from(m);
+            law.cohesion = cohesive;
+            Vec3 xi{};
+            double elastic = 0;
+            const Vec3 f =
+                contactForce(law, n, delta, rbar, a2, {1.0, 0, vn}, 1e-5, xi, false, elastic);
+            const double ft = std::hypot(f.x, f.y);
+            EXPECT_NEAR(ft / (m.friction * std::abs(fe + fv)), 1.0, 1e-12) << vn;
+            EXPECT_LT(f.x, 0.0); // against the sliding
+            const double fc = cohesive ? m.cohesionWet * std::numbers::pi * a2 : 0.0; // eq. 6
+            EXPECT_NEAR(f.z / (fe + fv - fc), 1.0, 1e-12);
+        }
+    }
+}
+
+// A case's fixed tangential stiffness k (particles.tangential_stiffness) gives the spring
+// k √(δ/r̄) |ξ| of eq. 7 below the limit; with k = 8 G* r̄ it is the Mindlin spring of the
+// default, 8 G* √(r̄ δ), to round-off.
+TEST(ContactLaw, AFixedTangentialStiffnessIsKTimesTheRootOfDeltaOverRbar) {
+    Material m = tableTwoMaterial();
+    m.damping = 0, m.cohesionDry = m.cohesionWet = 0;
+    const double rbar = r / 2, delta = 0.05 * r, k = 3.0, slip = 1e-9, dt = 1e-6;
+    m.tangentialStiffness = k;
+    const ContactLaw law = ContactLaw::from(m);
+    ASSERT_EQ(law.fixedStiffness, k);
+    const Vec3 n{0, 0, 1}, v{slip / dt, 0, 0};
+    Vec3 xi{};
+    double elastic = 0;
+    const Vec3 f = contactForce(law, n, delta, rbar, 0.0, v, dt, xi, false, elastic);
+    const double fe = (2.0 / 3.0) * m.effectiveModulus() * std::sqrt(rbar) * std::pow(delta, 1.5);
+    ASSERT_LT(k * std::sqrt(delta / rbar) * slip, 0.5 * m.friction * fe); // it sticks
+    EXPECT_NEAR(-f.x / (k * std::sqrt(delta / rbar) * slip), 1.0, 1e-12);
+    EXPECT_NEAR(f.y, 0.0, 1e-30);
+
+    m.tangentialStiffness = 8.0 * m.effectiveShearModulus() * rbar;
+    const ContactLaw asMindlin = ContactLaw::from(m);
+    m.tangentialStiffness.reset();
+    const ContactLaw mindlin = ContactLaw::from(m);
+    ASSERT_LT(mindlin.fixedStiffness, 0.0);
+    Vec3 xa{}, xb{};
+    const Vec3 fa = contactForce(asMindlin, n, delta, rbar, 0.0, v, dt, xa, false, elastic);
+    const Vec3 fb = contactForce(mindlin, n, delta, rbar, 0.0, v, dt, xb, false, elastic);
+    EXPECT_NEAR(fa.x / fb.x, 1.0, 1e-12);
+    EXPECT_NEAR(-fb.x / (8.0 * m.effectiveShearModulus() * std::sqrt(rbar * delta) * slip), 1.0,
+                1e-12);
+}
+
+// The stored elastic energy the kernel reports is the work of the Hertz force,
+// ∫₀^δ (2/3) Ē √r̄ x^{3/2} dx = (4/15) Ē √r̄ δ^{5/2}: against Simpson's rule over the force.
+TEST(Hertz, TheStoredEnergyIsTheWorkOfTheForce) {
+    const Material m = elasticMaterial();
+    const double rbar = r / 2;
+    for (const double delta : {1e-3 * r, 0.05 * r, 0.3 * r}) {
+        const int n = 2000;
+        const double h = delta / n;
+        auto force = [&](double x) {
+            return hertzForce(m.effectiveModulus(), std::sqrt(rbar * x), x);
+        };
+        double work = force(0) + force(delta);
+        for (int i = 1; i < n; ++i) work += (i % 2 ? 4 : 2) * force(i * h);
+        work *= h / 3;
+        ContactLaw law = ContactLaw::from(m);
+        Vec3 xi{};
+        double elastic = 0;
+        contactForce(law, {0, 0, 1}, delta, rbar, 0.0, {}, 1e-9, xi, false, elastic);
+        EXPECT_NEAR(elastic / work, 1.0, 1e-6) << delta / r;
+        EXPECT_NEAR(hertzEnergy(m.effectiveModulus(), std::sqrt(rbar * delta), delta) / work, 1.0,
+                    1e-6);
+    }
 }

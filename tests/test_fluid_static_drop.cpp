@@ -356,6 +356,40 @@ TEST(FluidTimeStep, VolumeForceCountsAgainstTheCfl) {
     EXPECT_NEAR((0.5 + 3e4 * dt) * dt / cdx, 1.0, 1e-12);
 }
 
+// Explicit surface tension's bound, √(ρ̄Δx³/(2πσ)): MODEL.md §3 quotes ≈6.5 µs at 70.7 mN/m
+// and ≈65 µs at 0.707 mN/m on the paper's grid (1 mm in 30 cells); at σ0 = 7.07 mN/m the base
+// case's history gives 2.0426·10⁻⁵ s while no other bound binds. The solver's limit is it
+// times solver.capillary_factor, and the step of a fluid at rest.
+TEST(FluidTimeStep, TheCapillaryBoundIsBrackbillsOnThePapersGrid) {
+    FluidProperties f; // ρ_l 1000, ρ_g 0.83 kg/m³
+    const double dx = 1e-3 / 30;
+    f.surfaceTension = 70.7e-3;
+    EXPECT_NEAR(capillaryTimeStep(f, dx), 6.5e-6, 0.05e-6);
+    f.surfaceTension = 0.707e-3;
+    EXPECT_NEAR(capillaryTimeStep(f, dx), 65e-6, 0.5e-6);
+    f.surfaceTension = 7.07e-3;
+    EXPECT_NEAR(capillaryTimeStep(f, dx) / 2.0426e-5, 1.0, 1e-4);
+    // Ten times σ: √10 shorter; a tenth of the cell: 10^{3/2} shorter.
+    FluidProperties ten = f;
+    ten.surfaceTension *= 10;
+    EXPECT_NEAR(capillaryTimeStep(f, dx) / capillaryTimeStep(ten, dx), std::sqrt(10.0), 1e-12);
+    EXPECT_NEAR(capillaryTimeStep(f, dx) / capillaryTimeStep(f, dx / 10), std::pow(10.0, 1.5),
+                1e-9);
+    f.surfaceTension = 0;
+    EXPECT_TRUE(std::isinf(capillaryTimeStep(f, dx)));
+
+    Grid g;
+    g.nx = g.ny = g.nz = 8;
+    g.dx = dx;
+    FluidProperties p;
+    p.surfaceTension = 7.07e-3;
+    FluidOptions o;
+    o.capillaryFactor = 0.5;
+    FluidSolver s(g, p, o);
+    EXPECT_NEAR(s.timeStepLimits().capillary / (0.5 * 2.0426e-5), 1.0, 1e-4);
+    EXPECT_EQ(s.stableTimeStep(), s.timeStepLimits().capillary); // at rest, no force
+}
+
 TEST(FluidDrag, ImplicitLinearDragRelaxesWithoutOvershoot) {
     // One fluid at rest in a periodic box, pulled by a uniform linear drag f = K (V − u)
     // with Δt K/ρ = 50: the explicit update would overshoot V by a factor 49 and grow; the

@@ -134,6 +134,29 @@ TEST(Granule, DenseRandomPackingAgainstMonteCarlo) {
     const double ref = referencePackingDensity(g, r);
     EXPECT_GT(m.packingDensityHull, 0.45);
     EXPECT_NEAR(m.packingDensityHull / ref, 1.0, 1e-2);
+    // The packing inside the sphere of the hull's volume about the centre of mass, against the
+    // share of points drawn uniformly in that sphere that fall in a particle (2·10⁵ points: a
+    // standard error of 0.2 %). The lenses of the overlaps, 3.2 % of the solid here, are
+    // counted once.
+    std::vector<Vec3> all;
+    for (auto i : largestCluster(x, dem.particles().radius)) all.push_back(x[i]);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    long in = 0, drawn = 0;
+    while (drawn < 200000) {
+        const Vec3 d{u(rng), u(rng), u(rng)};
+        if (norm2(d) > 1) continue;
+        ++drawn;
+        const Vec3 p = m.centreOfMass + m.equivalentRadius * d;
+        for (const auto& c : all)
+            if (norm2(p - c) < r * r) {
+                ++in;
+                break;
+            }
+    }
+    const double lensShare = 1 - m.solidVolume / (double(all.size()) * 4.0 / 3.0 * kPi * r * r * r);
+    EXPECT_GT(lensShare, 0.01);
+    EXPECT_NEAR(m.packingDensityEquivalentSphere / (double(in) / double(drawn)), 1.0, 1e-2);
 }
 
 TEST(Granule, HollowShellComesOutLow) {
@@ -250,4 +273,29 @@ TEST(Granule, RadiusOfGyrationOfTheGranuleAloneIgnoresStraysAndTravel) {
     const std::vector<double> smaller(x.size(), 0.99 * r); // the same contacts
     EXPECT_NEAR(granuleRadiusOfGyration(shrunk, smaller), 0.99 * rg, 1e-9 * rg);
     EXPECT_EQ(granuleRadiusOfGyration({}, {}), 0.0);
+}
+
+// Unequal spheres: the centre of mass weighs each by r³, and a contact's lens is taken out of
+// the radial profile at its own place, the plane of the intersection circle. Spheres of radius
+// 2 at the origin and 1 at (2, 0, 0): the centre of mass is at (8·0 + 1·2)/9 = 2/9, the
+// circle 7/4 from the larger's centre (d² + r₁² − r₂²)/2d. A ball of radius 1 about the
+// larger's centre lies inside it: solid through and through.
+TEST(Granule, UnequalSpheresWeighByVolumeAndPlaceTheirLensOnTheCircle) {
+    const std::vector<Vec3> x = {{0, 0, 0}, {2, 0, 0}};
+    const std::vector<double> rad = {2.0, 1.0};
+    const auto m = measureGranule(x, rad);
+    ASSERT_EQ(m.granule, 2u);
+    EXPECT_NEAR(m.centreOfMass.x, 2.0 / 9.0, 1e-14);
+    EXPECT_NEAR(m.radiusOfGyration,
+                std::sqrt((std::pow(2.0 / 9.0, 2) + std::pow(2 - 2.0 / 9.0, 2)) / 2), 1e-14);
+    EXPECT_NEAR(clusterRadiusOfGyration(x, rad), m.radiusOfGyration, 1e-15);
+    const auto bins = radialProfile(x, rad, {0, 0, 0}, 1.0, 4.0);
+    ASSERT_EQ(bins.size(), 4u);
+    EXPECT_NEAR(bins[0].solidFraction, 1.0, 1e-12);
+    // All four shells hold the union: both spheres less their lens, once.
+    double solid = 0;
+    for (const auto& b : bins)
+        solid += b.solidFraction * 4.0 / 3.0 * kPi * (std::pow(b.outer, 3) - std::pow(b.inner, 3));
+    EXPECT_NEAR(solid / (4.0 / 3.0 * kPi * 9 - lensVolume(2.0, 1.0, 2.0)), 1.0, 1e-12);
+    EXPECT_NEAR(m.solidVolume / (4.0 / 3.0 * kPi * 9 - lensVolume(2.0, 1.0, 2.0)), 1.0, 1e-12);
 }

@@ -77,12 +77,9 @@ double dryingWork(const Case& c) {
                             (-e.d2Slope() * c.real("evaporation.speedup")));
     const Grid g = readFluidGrid(c);
     const FluidProperties p = readFluidProperties(c);
-    const double rhoBar = 0.5 * (p.liquidDensity + p.gasDensity);
-    const double dtFluid =
-        p.surfaceTension > 0
-            ? c.real("solver.capillary_factor") *
-                  std::sqrt(rhoBar * std::pow(g.dx, 3) / (2 * std::numbers::pi * p.surfaceTension))
-            : 50 * dtDem;
+    const double dtFluid = p.surfaceTension > 0
+                               ? c.real("solver.capillary_factor") * capillaryTimeStep(p, g.dx)
+                               : 50 * dtDem;
     return 2.5 * double(g.cells()) * t / dtFluid + 0.075 * particles * t / dtDem;
 }
 

@@ -28,12 +28,9 @@ void infoFluidCase(const Case& c) {
     double T = 0;
     const EvaporationParams e = readEvaporation(c, &T);
     const double R = 0.5 * c.real("drop.diameter");
-    const double rhoBar = 0.5 * (p.liquidDensity + p.gasDensity);
-    const double dtCap =
-        p.surfaceTension > 0
-            ? c.real("solver.capillary_factor") *
-                  std::sqrt(rhoBar * std::pow(g.dx, 3) / (2 * std::numbers::pi * p.surfaceTension))
-            : INFINITY;
+    const double dtCap = p.surfaceTension > 0
+                             ? c.real("solver.capillary_factor") * capillaryTimeStep(p, g.dx)
+                             : INFINITY;
     fmt::print("\nderived:\n");
     fmt::print("  grid                     {} x {} x {} cells of {:.4g} m ({} cells)\n", g.nx, g.ny,
                g.nz, g.dx, g.cells());

@@ -123,14 +123,16 @@ TimeStepLimits FluidSolver::timeStepLimits(double umax) const {
     } else {
         l.advective = umax > 0 ? cdx / umax : inf;
     }
-    const double rhoBar = 0.5 * (props_.liquidDensity + props_.gasDensity);
-    const double dx = grid_.dx;
-    l.capillary =
-        props_.surfaceTension > 0
-            ? opt_.capillaryFactor *
-                  std::sqrt(rhoBar * dx * dx * dx / (2 * std::numbers::pi * props_.surfaceTension))
-            : inf;
+    l.capillary = props_.surfaceTension > 0
+                      ? opt_.capillaryFactor * capillaryTimeStep(props_, grid_.dx)
+                      : inf;
     return l;
+}
+
+double capillaryTimeStep(const FluidProperties& p, double dx) {
+    if (!(p.surfaceTension > 0)) return std::numeric_limits<double>::infinity();
+    const double rhoBar = 0.5 * (p.liquidDensity + p.gasDensity);
+    return std::sqrt(rhoBar * dx * dx * dx / (2 * std::numbers::pi * p.surfaceTension));
 }
 
 StepReport FluidSolver::step(double dt, const std::function<void()>& besidePressure) {

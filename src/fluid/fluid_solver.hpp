@@ -51,6 +51,10 @@ struct FluidProperties {
     Vec3 gravity;                   // m/s²
 };
 
+// Explicit surface tension's step bound (MODEL.md §3, Brackbill): √(ρ̄Δx³/(2πσ)) with
+// ρ̄ = (ρ_l + ρ_g)/2; none (infinity) without surface tension.
+double capillaryTimeStep(const FluidProperties& p, double dx);
+
 enum class PressureSolver { Pfmg, Aggregation };
 // The viscous solves: CG on the black cells' Schur complement (RedBlackCg), or diagonally
 // preconditioned CG on the whole system (JacobiCg, also where an odd periodic axis leaves
