@@ -51,7 +51,12 @@ ax.set_xticklabels([tick_label(v / xref) for v in xs])
 ax.minorticks_off()
 ax.set_xlim(min(xs) / xref / 1.4, max(xs) / xref * 1.4)
 ax.set_xlabel(xlabel)
-ax.set_ylabel(y.replace("_", " "))
+# The granule's figures by what they measure (granule.json's names otherwise).
+names = {"packing_density_hull": "packing density (convex hull)",
+         "packing_density_equivalent_sphere": "packing density (equivalent sphere)",
+         "radius_of_gyration": "radius of gyration (m)", "outer_radius": "outer radius (m)",
+         "mean_coordination": "mean coordination number"}
+ax.set_ylabel(names.get(y, y.replace("_", " ")))
 if lines or stalled or broken:
     # Beside the axes, where it hides no point.
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
@@ -97,7 +102,7 @@ for i in range(len(r["run"])):
         a.set_title(f"{xlabel} = {float(r[x][i]) / xref:.3g}", fontsize=7)
     if col == 0 and lines:
         a.set_ylabel(f"{llabel} = {float(r[lines][i]) / lref:.3g}", fontsize=7)
-fig.suptitle(f"cross-sections (slab of two diameters through the centre of mass); number: {y.replace('_', ' ')}",
+fig.suptitle(f"cross-sections (slab of two diameters through the centre of mass); number: {names.get(y, y.replace('_', ' '))}",
              fontsize=7)
 fig.tight_layout()
 fig.savefig(os.path.join(study, "cross_sections.png"))
