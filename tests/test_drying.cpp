@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -180,6 +182,69 @@ TEST(Drying, DemRunsBesideOnlyASerialPressureSolveWithoutDrag) {
 // up to no more than the wall time. (The reaction's spread was once summed with the sub-steps'
 // forces and taken from the DEM's time; these bounds alone would not show that, the reaction's
 // own timer does.) With drag and without.
+// The paper's base case as set up from cases/spray_drying.toml (MODEL.md §4, table 2): the α
+// field holds the whole drop, 4/3 π R³ at R = 250 µm (the particles' volume included: docs),
+// and the particles fill 30 % of it, 0.3 (R/r)³ = 4 687 of r = 10 µm, each whole inside the
+// drop, none overlapping another.
+TEST(Drying, TheBaseCaseSetsUpThePapersDropAndParticles) {
+    std::ifstream in(std::string(GRANULA_SOURCE_DIR) + "/cases/spray_drying.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    DryingSetup setup = buildFromText(text.str());
+    const double R = 250e-6, r = 10e-6;
+    const Vec3 centre{0.5e-3, 0.5e-3, 0.5e-3};
+    EXPECT_NEAR(setup.run->fluid().liquidVolume() / (4.0 / 3.0 * std::numbers::pi * R * R * R), 1.0,
+                2e-3);
+    const Particles& p = setup.run->dem().particles();
+    ASSERT_EQ(p.size(), 4687u);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        EXPECT_EQ(p.radius[i], r);
+        EXPECT_LE(norm(p.position[i] - centre), R - r + 1e-15) << i;
+    }
+    // No pair overlaps (a cell list of the spheres' diameter).
+    long overlapping = 0, pairs = 0;
+    const double h = 2 * r;
+    std::map<std::tuple<int, int, int>, std::vector<std::size_t>> cells;
+    auto cellOf = [&](const Vec3& x) {
+        return std::tuple<int, int, int>{int(std::floor(x.x / h)), int(std::floor(x.y / h)),
+                                         int(std::floor(x.z / h))};
+    };
+    for (std::size_t i = 0; i < p.size(); ++i) cells[cellOf(p.position[i])].push_back(i);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const auto [a, b, c] = cellOf(p.position[i]);
+        for (int da = -1; da <= 1; ++da)
+            for (int db = -1; db <= 1; ++db)
+                for (int dc = -1; dc <= 1; ++dc) {
+                    const auto it = cells.find({a + da, b + db, c + dc});
+                    if (it == cells.end()) continue;
+                    for (std::size_t j : it->second)
+                        if (j > i && norm(p.position[i] - p.position[j]) < 2 * r * (1 - 1e-12))
+                            ++overlapping;
+                        else if (j > i)
+                            ++pairs;
+                }
+    }
+    EXPECT_EQ(overlapping, 0);
+    EXPECT_GT(pairs, 0);
+}
+
+// A fluid step holds the fewest DEM sub-steps that keep each within the DEM's time step:
+// ⌈Δt/Δt_DEM⌉, a whole ratio taking exactly that many, and the DEM advancing by as many.
+TEST(Drying, AFluidStepHoldsTheFewestSubStepsWithinTheDemStep) {
+    DryingSetup setup = buildFromText(tinyDrop());
+    DryingRun& run = *setup.run;
+    const double dem = run.demTimeStep();
+    for (const double ratio : {0.5, 5.3, 7.0, 7.0 * (1 + 1e-9), 1.0}) {
+        const long before = run.dem().steps();
+        const DryingStepReport r = run.step(ratio * dem, 1.0);
+        const int expected = ratio == 7.0 ? 7 : int(std::ceil(ratio));
+        EXPECT_EQ(r.substeps, expected) << ratio;
+        EXPECT_LE(r.dt / r.substeps, dem * (1 + 1e-12)) << ratio;
+        EXPECT_DOUBLE_EQ(r.dt, ratio * dem);
+        EXPECT_EQ(run.dem().steps() - before, r.substeps) << ratio;
+    }
+}
+
 TEST(Drying, TheTimeSplitsIntoDisjointParts) {
     for (const std::string& text : {tinyDrop(), tinyDrop() + "\n[drag]\nenabled = true\n"}) {
         DryingSetup setup = buildFromText(text);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 using namespace granula;
 
@@ -522,4 +523,33 @@ TEST(DryingStall, ARestartKeepsTheWindowsFit) {
     EXPECT_EQ(fromHistory.referenceTime(), 0.0);
     fromHistory.restartFit(times, sizes);
     EXPECT_EQ(finish(fromHistory), expected);
+}
+
+// A window settles where its line's change plus twice the change's standard error is below the
+// limit (about 98 % confidence that the change is): a limit between change + 1 SE and change +
+// 2 SE does not settle it, one above change + 2 SE does. A drift with a scatter about it, the
+// sizes on 121 rows of a dry granule's short window (granule done, the liquid not judged).
+TEST(DryingStall, ItSettlesOnlyWhereTheChangeAndTwiceItsErrorAreBelowTheLimit) {
+    const double w = 0.031;
+    auto size = [](long k) { return 1e-4 * (1 + 3e-5 * double(k) / 120 + (k % 2 ? 4e-5 : -4e-5)); };
+    auto judge = [&](double limit, std::optional<DryingStall::Trend>* seen = nullptr) {
+        DryingStall s(DryingStallLimits{w, 0.0, limit, true});
+        s.check(0.0, 0.05, size(0), true);
+        for (long k = 1; k < 120; ++k) s.sample(w * double(k) / 120, size(k));
+        if (seen) {
+            s.sample(w, size(120));
+            *seen = s.trend(w);
+            return false;
+        }
+        return s.check(w, 0.05, size(120), true);
+    };
+    std::optional<DryingStall::Trend> line;
+    judge(1.0, &line);
+    ASSERT_TRUE(line);
+    const double change = std::abs(line->change), se = line->standardError;
+    ASSERT_GT(se, 0.3 * change); // the error matters beside the change
+    EXPECT_FALSE(judge(change + 1.5 * se));
+    EXPECT_FALSE(judge(change + 1.99 * se));
+    EXPECT_TRUE(judge(change + 2.01 * se));
+    EXPECT_TRUE(judge(change + 2.5 * se));
 }

@@ -156,6 +156,55 @@ TEST(FluidViscosity, TaylorGreenVortexDecaysAtTwoNuKSquared) {
     }
 }
 
+// Plane Poiseuille flow driven by a body force g along x, one fluid, walls at y = 0 and H,
+// periodic in x and z: the steady profile is u = g y (H − y)/(2ν) between two no-slip walls,
+// and u = g y (2H − y)/(2ν) with a free-slip wall at H (the half channel's symmetry plane).
+// The staggered faces sit at y = (j + ½)Δy; the no-slip ghost mirrors the first face, which
+// puts a parabola off by g Δy²/(4ν) at the wall: within 1 % of the peak at 16 cells. A no-slip
+// wall acting as a free-slip one never reaches a steady state, and a free-slip wall acting as
+// a no-slip one halves the half channel's peak. Both viscous couplings.
+TEST(FluidViscosity, PoiseuilleFlowBetweenNoSlipAndFreeSlipWalls) {
+    for (const bool coupled : {true, false})
+        for (const BoundaryKind upper : {BoundaryKind::NoSlip, BoundaryKind::FreeSlip}) {
+            const bool half = upper == BoundaryKind::FreeSlip;
+            SCOPED_TRACE(std::string(coupled ? "coupled" : "explicit cross terms") +
+                         (half ? ", free-slip top" : ", no-slip top"));
+            Grid g;
+            g.nx = 4, g.ny = 16, g.nz = 3;
+            const double H = 1e-3;
+            g.dx = H / g.ny;
+            FluidProperties f = water();
+            const double nu = f.liquidViscosity / f.liquidDensity, accel = 1e-3;
+            f.gravity = {accel, 0, 0};
+            FluidOptions o;
+            o.boundaries.fill(BoundaryKind::Periodic);
+            o.boundaries[2] = BoundaryKind::NoSlip;
+            o.boundaries[3] = upper;
+            o.advectMomentum = false;
+            o.coupledViscosity = coupled;
+            FluidSolver s(g, f, o);
+            // 100 steps: the slowest mode, exp(−ν (π/H)² t) or exp(−ν (π/2H)² t) in the half
+            // channel, decays by e⁻²⁰.
+            const double dt = (half ? 0.08 : 0.02) * H * H / nu;
+            const double top = half ? accel * H * H / (2 * nu) : accel * H * H / (8 * nu);
+            for (int n = 0; n < 100; ++n) s.step(dt);
+            double peak = 0;
+            for (int j = 0; j < g.ny; ++j) {
+                const double y = (j + 0.5) * g.dx;
+                const double exact =
+                    half ? accel * y * (2 * H - y) / (2 * nu) : accel * y * (H - y) / (2 * nu);
+                peak = std::max(peak, exact);
+                for (int k = 0; k < g.nz; ++k)
+                    for (int i = 0; i <= g.nx; ++i) {
+                        EXPECT_NEAR(s.faceVelocity().c[0](i, j, k), exact, 1e-2 * top)
+                            << "j = " << j;
+                        if (i < g.nx) EXPECT_NEAR(s.faceVelocity().c[1](i, j, k), 0.0, 1e-12);
+                    }
+            }
+            EXPECT_NEAR(peak / top, 1.0, 0.01);
+        }
+}
+
 namespace {
 // Σ ρ_f u_f ΔV over the active faces of a fully periodic box (face 0 of each axis stands for
 // the last one), with ρ_f the mean of the two cells as in the solver.
