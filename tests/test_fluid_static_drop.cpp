@@ -474,29 +474,36 @@ TEST(FluidMomentum, ConservativeAdvectionConservesMomentumAcrossTheInterface) {
     // form (u·∇u per unit mass, while ρ_f jumps as the interface crosses faces) loses 0.4 % of
     // the momentum in 100 steps; advected as ρu with the VoF's mass fluxes it keeps it to the
     // solver tolerances. The momentum is summed here, apart from the solver's own sum
-    // (FluidSolver::momentum, the drying run's diagnostic), which must agree with it.
+    // (FluidSolver::momentum, the drying run's diagnostic), which must agree with it. At the
+    // paper's density ratio of about 1000 and at 10, where the gas's own mass flux counts.
     const Grid g = box24();
-    const FluidProperties f = liquidAndGas(1e-3, 1e-5, 0);
-    double error[2] = {0, 0};
-    for (const bool conservative : {false, true}) {
-        FluidOptions o;
-        o.boundaries.fill(BoundaryKind::Periodic);
-        o.conservativeMomentum = conservative;
-        FluidSolver s(g, f, o);
-        s.setSphere({0.5e-3, 0.37e-3, 0.5e-3}, 0.25e-3);
-        FaceComponent& ux = s.faceVelocityMutable().c[0];
-        for (int k = 0; k < g.nz; ++k)
-            for (int j = 0; j < g.ny; ++j)
-                for (int i = 0; i < ux.n[0]; ++i)
-                    ux(i, j, k) = 0.05 * std::sin(2 * std::numbers::pi * (j + 0.5) / g.ny);
-        const double p0 = periodicMomentum(s).x;
-        for (int n = 0; n < 100; ++n) s.step(2e-5);
-        const Vec3 p = periodicMomentum(s);
-        EXPECT_NEAR(norm(s.momentum() - p), 0.0, 1e-12 * std::abs(p0));
-        error[conservative] = std::abs(p.x - p0) / std::abs(p0);
+    for (const double gas : {1.0, 100.0}) { // density ratios 1000 and 10
+        SCOPED_TRACE(gas);
+        FluidProperties f = liquidAndGas(1e-3, 1e-5, 0);
+        f.gasDensity = gas;
+        double error[2] = {0, 0};
+        for (const bool conservative : {false, true}) {
+            FluidOptions o;
+            o.boundaries.fill(BoundaryKind::Periodic);
+            o.conservativeMomentum = conservative;
+            FluidSolver s(g, f, o);
+            s.setSphere({0.5e-3, 0.37e-3, 0.5e-3}, 0.25e-3);
+            FaceComponent& ux = s.faceVelocityMutable().c[0];
+            for (int k = 0; k < g.nz; ++k)
+                for (int j = 0; j < g.ny; ++j)
+                    for (int i = 0; i < ux.n[0]; ++i)
+                        ux(i, j, k) = 0.05 * std::sin(2 * std::numbers::pi * (j + 0.5) / g.ny);
+            const double p0 = periodicMomentum(s).x;
+            for (int n = 0; n < 100; ++n) s.step(2e-5);
+            const Vec3 p = periodicMomentum(s);
+            EXPECT_NEAR(norm(s.momentum() - p), 0.0, 1e-12 * std::abs(p0));
+            error[conservative] = std::abs(p.x - p0) / std::abs(p0);
+        }
+        EXPECT_GT(error[0], 1e-3);
+        // 2.3·10⁻⁶ and 1.2·10⁻⁷ measured; a mass flux without its gas part keeps the momentum to
+        // 5.8·10⁻⁵ only at the ratio of 10, where the gas carries a tenth of the liquid's mass.
+        EXPECT_LT(error[1], gas == 1.0 ? 1e-5 : 1e-6);
     }
-    EXPECT_GT(error[0], 1e-3);
-    EXPECT_LT(error[1], 1e-5);
 }
 
 // The place a blow-up message names: the face of the largest speed, its centre, and a NaN
