@@ -268,6 +268,32 @@ TEST(AlphaGradientSurface, ThePapersEstimatorOnAFaceAlignedInterfaceDoublesTheDi
     }
 }
 
+// The paper's estimator (no smoothing) at a side of the box: there the gradient is one-sided,
+// over the one cell to the neighbour, and a linear α still gives h_c = (α − 1/2)/|∇α| = its
+// distance exactly, between the first two cell centres along x (past the first centre the
+// interpolation clamps at the side). Half the one-sided gradient would double h_c there.
+TEST(AlphaGradientSurface, ThePapersEstimatorIsOneSidedAtASideOfTheBox) {
+    Grid g;
+    g.nx = 8, g.ny = g.nz = 4;
+    g.dx = kCapillaryGridSpacing;
+    const double x0 = g.dx, slope = 1 / (16 * g.dx); // α = 1/2 at x = x0, 0.47..0.97 over the box
+    std::vector<double> alpha(g.cells());
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i)
+                alpha[g.index(i, j, k)] = 0.5 + slope * ((i + 0.5) * g.dx - x0);
+    AlphaGradientSurface a;
+    a.smoothAlpha = false;
+    a.update(g, alpha);
+    for (double s : {-0.45, -0.2, 0.0, 0.25, 0.45}) {
+        const Vec3 x{x0 + s * g.dx, 2 * g.dx, 2 * g.dx};
+        const auto q = a.sample(x, r);
+        ASSERT_TRUE(q.surface) << s;
+        EXPECT_NEAR(q.h, s * g.dx, kSinglePrecisionH * r) << s;
+        EXPECT_NEAR(q.normal.x, 1.0, 1e-6);
+    }
+}
+
 TEST(AlphaGradientSurface, ThreeCellAverageIsExactWithinHalfACellOfAnAlignedPlane) {
     // The average of a plane's cut fractions is the ramp 1/2 + h/(3 dx) at every cell centre
     // within 3 dx/2 of it, whatever the sub-cell offset, and the one-sided differences towards
