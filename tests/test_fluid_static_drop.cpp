@@ -198,7 +198,9 @@ TEST(FluidViscosity, PoiseuilleFlowBetweenNoSlipAndFreeSlipWalls) {
                     for (int i = 0; i <= g.nx; ++i) {
                         EXPECT_NEAR(s.faceVelocity().c[0](i, j, k), exact, 1e-2 * top)
                             << "j = " << j;
-                        if (i < g.nx) EXPECT_NEAR(s.faceVelocity().c[1](i, j, k), 0.0, 1e-12);
+                        if (i < g.nx) {
+                            EXPECT_NEAR(s.faceVelocity().c[1](i, j, k), 0.0, 1e-12);
+                        }
                     }
             }
             EXPECT_NEAR(peak / top, 1.0, 0.01);
