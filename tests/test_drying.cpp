@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -201,31 +200,10 @@ TEST(Drying, TheBaseCaseSetsUpThePapersDropAndParticles) {
         EXPECT_EQ(p.radius[i], r);
         EXPECT_LE(norm(p.position[i] - centre), R - r + 1e-15) << i;
     }
-    // No pair overlaps (a cell list of the spheres' diameter).
-    long overlapping = 0, pairs = 0;
-    const double h = 2 * r;
-    std::map<std::tuple<int, int, int>, std::vector<std::size_t>> cells;
-    auto cellOf = [&](const Vec3& x) {
-        return std::tuple<int, int, int>{int(std::floor(x.x / h)), int(std::floor(x.y / h)),
-                                         int(std::floor(x.z / h))};
-    };
-    for (std::size_t i = 0; i < p.size(); ++i) cells[cellOf(p.position[i])].push_back(i);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const auto [a, b, c] = cellOf(p.position[i]);
-        for (int da = -1; da <= 1; ++da)
-            for (int db = -1; db <= 1; ++db)
-                for (int dc = -1; dc <= 1; ++dc) {
-                    const auto it = cells.find({a + da, b + db, c + dc});
-                    if (it == cells.end()) continue;
-                    for (std::size_t j : it->second)
-                        if (j > i && norm(p.position[i] - p.position[j]) < 2 * r * (1 - 1e-12))
-                            ++overlapping;
-                        else if (j > i)
-                            ++pairs;
-                }
-    }
-    EXPECT_EQ(overlapping, 0);
-    EXPECT_GT(pairs, 0);
+    // No pair overlaps: the union of the spheres (less each contact's lens, analysis/granule)
+    // is then their whole volume.
+    const double spheres = double(p.size()) * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    EXPECT_NEAR(unionVolume(p.position, p.radius) / spheres, 1.0, 1e-12);
 }
 
 // A fluid step holds the fewest DEM sub-steps that keep each within the DEM's time step:

@@ -489,9 +489,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
         dem.recordNextForces();
         dem.computeForces();
         record(true);
-        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), run.granule().radiusOfGyration);
-        if (dryCheck.enabled())
-            dryCheck.check(0.0, run.liquidLeft(), run.granule().radiusOfGyration);
+        const double size = run.granule().radiusOfGyration;
+        if (stall.enabled()) stall.check(0.0, run.liquidLeft(), size);
+        if (dryCheck.enabled()) dryCheck.check(0.0, run.liquidLeft(), size);
     }
     installStopHandler();
     Progress progress(endTime);
@@ -590,7 +590,9 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     progress.finish();
     checkpoint();
     const double session = progress.elapsed(), wall = wallSoFar();
-    const double atGranule = run.granule().liquidAtGranule;
+    // The granule as the run ends (a cluster search: once).
+    const DryingRun::Granule granuleAtEnd = run.granule();
+    const double atGranule = granuleAtEnd.liquidAtGranule;
     // How far the granule's size moved over the span: along the line fitted through the
     // window's history rows, with twice the fit's standard error below the shrinkage limit
     // (coupling/drying_stall.hpp); or between the span's ends.
@@ -598,7 +600,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     const DryingStall& ender = stall.stalled() ? stall : dryCheck;
     // Ended on its granule: dry, or wet only by the films on the walls it met.
     const bool endedOnGranule = ender.endedOnGranule() && !dry();
-    const GranuleEnd done = granuleDone(run.granule());
+    const GranuleEnd done = granuleDone(granuleAtEnd);
     const bool granuleWasDry = endedOnGranule && done.dry;
     const bool onWallFilms = endedOnGranule && !granuleWasDry; // only wall films were left
     auto movedText = [&] {
@@ -614,7 +616,7 @@ int runDryingCase(const Case& c, const RunOptions& o) {
     };
     if (onWallFilms) {
         // A drop torn apart on the walls: its largest piece is what was judged, and measured.
-        const double share = run.granule().share;
+        const double share = granuleAtEnd.share;
         const std::string torn =
             share < 0.5 ? fmt::format(" (the largest piece of a drop torn apart: {:.0f} % of the "
                                       "particles; the rest lie in smaller clusters and strays)",

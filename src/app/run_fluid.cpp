@@ -28,9 +28,7 @@ void infoFluidCase(const Case& c) {
     double T = 0;
     const EvaporationParams e = readEvaporation(c, &T);
     const double R = 0.5 * c.real("drop.diameter");
-    const double dtCap = p.surfaceTension > 0
-                             ? c.real("solver.capillary_factor") * capillaryTimeStep(p, g.dx)
-                             : INFINITY;
+    const double dtCap = c.real("solver.capillary_factor") * capillaryTimeStep(p, g.dx);
     fmt::print("\nderived:\n");
     fmt::print("  grid                     {} x {} x {} cells of {:.4g} m ({} cells)\n", g.nx, g.ny,
                g.nz, g.dx, g.cells());

@@ -123,9 +123,7 @@ TimeStepLimits FluidSolver::timeStepLimits(double umax) const {
     } else {
         l.advective = umax > 0 ? cdx / umax : inf;
     }
-    l.capillary = props_.surfaceTension > 0
-                      ? opt_.capillaryFactor * capillaryTimeStep(props_, grid_.dx)
-                      : inf;
+    l.capillary = opt_.capillaryFactor * capillaryTimeStep(props_, grid_.dx); // inf without σ
     return l;
 }
 
