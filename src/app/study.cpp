@@ -22,6 +22,13 @@ std::vector<std::string> StudyRun::overrides() const {
 
 namespace {
 
+// toml++'s own text of a value (a string quoted and escaped).
+std::string printed(const toml::node& n) {
+    std::ostringstream s;
+    n.visit([&](const auto& v) { s << v; });
+    return s.str();
+}
+
 std::string tomlText(const toml::node& n) {
     // Numbers as a person writes them (0.00707, not 0.0070699999999999999): they name the runs.
     if (auto f = n.as_floating_point()) {
@@ -35,13 +42,11 @@ std::string tomlText(const toml::node& n) {
         std::string t = "[";
         for (std::size_t i = 0; i < a->size(); ++i) {
             const toml::node& e = *a->get(i);
-            t += (i ? ", " : "") + (e.is_string() ? "\"" + tomlText(e) + "\"" : tomlText(e));
+            t += (i ? ", " : "") + (e.is_string() ? printed(e) : tomlText(e));
         }
         return t + "]";
     }
-    std::ostringstream s;
-    n.visit([&](const auto& v) { s << v; });
-    return s.str();
+    return printed(n);
 }
 
 // A short, filesystem-safe name for one value: the last part of the key and the value.
